@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(ipem VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Integrated planning, execution and monitoring")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # plugins link the static libraries
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(IPEM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(IPEM_BUILD_BENCH "Build the Google Benchmark harness" ON)
+option(IPEM_WERROR "Treat warnings as errors" OFF)
+set(IPEM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+find_package(Boost 1.74 REQUIRED)  # Graph and DLL are header-only here
+find_package(TBB REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings and sanitizers for the project's own targets only.
+add_library(ipem_options INTERFACE)
+target_compile_options(ipem_options INTERFACE -Wall -Wextra)
+if(IPEM_WERROR)
+  target_compile_options(ipem_options INTERFACE -Werror)
+endif()
+target_compile_definitions(ipem_options INTERFACE BOOST_DLL_USE_STD_FS)
+target_include_directories(ipem_options INTERFACE ${PROJECT_SOURCE_DIR})
+if(IPEM_SANITIZE)
+  target_compile_options(ipem_options INTERFACE -fsanitize=${IPEM_SANITIZE}
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(ipem_options INTERFACE -fsanitize=${IPEM_SANITIZE})
+endif()
+
+set(IPEM_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+set(IPEM_SHARED_BENCHMARKS "${PROJECT_SOURCE_DIR}/../shared/benchmarks"
+    CACHE PATH "The IPC problems used by integration tests and bench/")
+
+add_subdirectory(blackboard)
+add_subdirectory(apps)
+
+if(IPEM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+
+if(IPEM_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

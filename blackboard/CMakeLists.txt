@@ -1,0 +1,13 @@
+# The blackboard: symbols, schemas, the partial plan and its events.
+add_library(ipem_blackboard STATIC
+  symbols.cc
+  schema.cc
+  ordering.cc
+  codesignation.cc
+  plan.cc
+  well_formed.cc
+  plan_graph.cc
+)
+target_link_libraries(ipem_blackboard PUBLIC ipem_options Boost::boost)
+
+add_subdirectory(pddl)

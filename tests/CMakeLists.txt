@@ -1,0 +1,14 @@
+# One GoogleTest executable per component, mirroring the source tree.
+function(ipem_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} ipem_options GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    IPEM_SOURCE_DIR="${IPEM_SOURCE_DIR}"
+    IPEM_SHARED_BENCHMARKS="${IPEM_SHARED_BENCHMARKS}"
+    IPEM_BINARY="$<TARGET_FILE:ipem>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(blackboard)
+add_subdirectory(pddl)
