@@ -10,6 +10,10 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # plugins link the static libraries
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+# -O2 rather than CMake's -O3: GCC 12 at -O3 reports false -Wrestrict
+# warnings inside libstdc++'s string concatenation (GCC bug 105329), and -O3
+# buys this code nothing measurable.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Release flags" FORCE)
 
 option(IPEM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(IPEM_BUILD_BENCH "Build the Google Benchmark harness" ON)
@@ -33,13 +37,20 @@ if(IPEM_SANITIZE)
   target_compile_options(ipem_options INTERFACE -fsanitize=${IPEM_SANITIZE}
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(ipem_options INTERFACE -fsanitize=${IPEM_SANITIZE})
+  # Sanitizer instrumentation makes GCC's flow analysis report
+  # maybe-uninitialized values inside Boost.Graph's headers that are
+  # initialized on every path; the release build keeps the warning.
+  target_compile_options(ipem_options INTERFACE -Wno-maybe-uninitialized)
 endif()
 
 set(IPEM_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 set(IPEM_SHARED_BENCHMARKS "${PROJECT_SOURCE_DIR}/../shared/benchmarks"
     CACHE PATH "The IPC problems used by integration tests and bench/")
 
+include(cmake/IpemPlugin.cmake)
+
 add_subdirectory(blackboard)
+add_subdirectory(knowledge_sources)
 add_subdirectory(apps)
 
 if(IPEM_BUILD_TESTS)

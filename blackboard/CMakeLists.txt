@@ -4,7 +4,13 @@ add_library(ipem_blackboard STATIC
   schema.cc
   ordering.cc
   codesignation.cc
+  events.cc
   plan.cc
+  plan_decomposition.cc
+  plan_dump.cc
+  plan_events.cc
+  plan_names.cc
+  plan_ranges.cc
   well_formed.cc
   plan_graph.cc
 )

@@ -3,9 +3,12 @@
 // a union-find with undo over variable and constant nodes, with types,
 // non-codesignation and the paper's Ivars.
 
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <optional>
+#include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "blackboard/schema.h"
@@ -21,21 +24,74 @@ using VarId = std::uint32_t;
 using ConstraintOwner = std::uint32_t;
 inline constexpr ConstraintOwner kNoOwner = 0;
 
+// Sets of objects as bitsets over a problem's objects, interned so that a
+// class stores one small id and variables of the same type share one set.
+// Intersections are memoized: the same few type combinations meet again and
+// again while planning. Ids are never released (the table only grows, by at
+// most one set per distinct intersection), so an id stays valid across undo.
+class ObjectSetTable {
+ public:
+  using SetId = std::uint32_t;
+
+  explicit ObjectSetTable(std::size_t object_count = 0);
+
+  // The id of the set with these words ((object_count + 63) / 64 of them).
+  SetId intern(std::vector<std::uint64_t> words);
+  SetId intersect(SetId a, SetId b);
+  // Whether a and b share an object; reads only, no memo.
+  bool intersects(SetId a, SetId b) const;
+  bool contains(SetId set, ObjectId object) const {
+    return object < object_count_ && (words(set)[object >> 6] >> (object & 63) & 1) != 0;
+  }
+  std::span<const std::uint64_t> words(SetId set) const {
+    return {bits_.data() + std::size_t{set} * words_per_set_, words_per_set_};
+  }
+  std::size_t size(SetId set) const { return sizes_[set]; }
+  SetId universe() const { return universe_; }
+  std::size_t words_per_set() const { return words_per_set_; }
+  std::size_t set_count() const { return sizes_.size(); }
+
+ private:
+  std::size_t object_count_ = 0;
+  std::size_t words_per_set_ = 0;
+  std::vector<std::uint64_t> bits_;  // set s is words [s * words_per_set_, +words_per_set_)
+  std::vector<std::uint32_t> sizes_;
+  std::unordered_multimap<std::uint64_t, SetId> by_hash_;
+  std::unordered_map<std::uint64_t, SetId> intersections_;  // key: (min id, max id)
+  SetId universe_ = 0;
+};
+
 // Equivalence classes of nodes that necessarily codesignate. Each class
 // carries the objects its members may still denote (the intersection of their
 // types), the constant it is bound to if any, and whether it holds an Ivar.
 // Invariants: a class holds at most one constant; a class with an Ivar holds
 // no constant; no two classes linked by a non-codesignation are merged; every
-// class can still denote at least one object.
+// class can still denote at least one object (a variable whose type no object
+// fits starts empty and can then codesignate with nothing but itself).
 //
-// find() is union by rank without path compression (so undo is exact), i.e.
+// Consistency is checked per class and per explicit non-codesignation, not as
+// a full constraint satisfaction problem: x != y with both limited to the same
+// single object is not detected here.
+//
+// find() is union by size without path compression (so undo is exact), i.e.
 // O(log n) worst case and near O(1) in practice. Every mutation is on an
 // internal trail: mark() / undo_to(mark) restore the exact state (LIFO).
+//
+// Every successful codesignate / separate is recorded with its owner, even
+// when it was already implied, so that withdrawing another owner's copy keeps
+// it. The state is always the replay of the recorded constraints in order,
+// which is how withdraw() rebuilds and how undoing a withdraw restores the
+// exact earlier classes. Constraints with kNoOwner are permanent: withdraw
+// ignores kNoOwner.
+//
+// Const members only read (no caches), so concurrent readers are safe.
 class Codesignation {
  public:
   // Creates one constant node per object of `problem` (types from there).
   Codesignation(const Domain& domain, const Problem& problem);
 
+  // `type` may list TypeIds of `domain`; TypeId 0 (`object`) admits every
+  // object, other unknown ids admit none.
   VarId add_variable(const TypeSpec& type, bool is_ivar = false);
 
   // Posts a == b. Returns false, changing nothing, when it is inconsistent:
@@ -43,32 +99,108 @@ class Codesignation {
   // non-codesignation between the classes, or no object left for both types.
   bool codesignate(VarId a, VarId b, ConstraintOwner owner = kNoOwner);
   // Posts a != b. Returns false, changing nothing, when a and b already
-  // necessarily codesignate.
+  // necessarily codesignate. Separating two different constants is trivially
+  // true and recorded like any other constraint.
   bool separate(VarId a, VarId b, ConstraintOwner owner = kNoOwner);
   // Withdraws every constraint posted by `owner` and rebuilds the classes
-  // from those that remain. Undoable like any other mutation.
+  // from those that remain. Undoable like any other mutation; records
+  // nothing when `owner` posted nothing (or is kNoOwner).
   void withdraw(ConstraintOwner owner);
 
   bool necessarily_codesignate(VarId a, VarId b) const;
   // True when codesignate(a, b) would succeed now.
   bool possibly_codesignate(VarId a, VarId b) const;
+  // True when the classes of a and b are linked by an explicit
+  // non-codesignation (different constants alone do not count).
+  bool separated(VarId a, VarId b) const;
   // The constant a node is bound to, if any.
   std::optional<ObjectId> value(VarId v) const;
+  // Whether v's class holds an Ivar (v itself or a variable codesignating
+  // with it): such a class must not be bound to a constant by planning.
   bool is_ivar(VarId v) const;
+  // Whether v itself was added as an Ivar.
+  bool declared_ivar(VarId v) const { return v < own_ivar_.size() && own_ivar_[v]; }
   bool is_constant(VarId v) const { return v < object_count_; }
   VarId find(VarId v) const;
-  // The objects v may still denote, ascending.
+  // The objects v may still denote, ascending: its constant if bound, else
+  // the objects of its class's types whose own class is not separated from
+  // v's. For a non-Ivar class these are exactly the objects o for which
+  // codesignate(v, o) would succeed; for an Ivar class, what sensing may
+  // still return.
   std::vector<ObjectId> domain(VarId v) const;
-  std::size_t node_count() const;
+  // Whether `object` is in domain(v), without building it.
+  bool can_denote(VarId v, ObjectId object) const;
+  std::size_t domain_size(VarId v) const;
+  std::size_t node_count() const { return nodes_.size(); }
   std::size_t object_count() const { return object_count_; }
+  // Number of recorded constraints (codesignations and separations).
+  std::size_t constraint_count() const { return constraints_.size(); }
 
-  std::size_t mark() const;
+  std::size_t mark() const { return trail_.size(); }
   void undo_to(std::size_t mark);
 
  private:
-  // Implementation state is the implementer's choice; the public interface
-  // above is the contract.
+  using SetId = ObjectSetTable::SetId;
+  static constexpr ObjectId kNoConstant = std::numeric_limits<ObjectId>::max();
+  static constexpr SetId kNoSet = std::numeric_limits<SetId>::max();
+
+  // What a root says about its class.
+  struct ClassData {
+    SetId objects = 0;  // intersection of the members' types
+    ObjectId constant = kNoConstant;
+    bool has_ivar = false;
+    std::uint32_t size = 1;
+  };
+  struct Node {
+    VarId parent;
+    VarId next_member;  // circular list of the class, spliced on union
+    ClassData data;     // meaningful at the root only
+  };
+  struct Constraint {
+    VarId a;
+    VarId b;
+    ConstraintOwner owner;
+    bool equal;
+  };
+  struct PositionedConstraint {
+    std::size_t position;
+    Constraint constraint;
+  };
+  enum class Change : std::uint8_t { kAddVariable, kNoMerge, kUnion, kSeparate, kWithdraw };
+  struct TrailRecord {
+    Change change;
+    VarId child = 0;        // kUnion: the root put under `parent`; kSeparate: a
+    VarId parent = 0;       // kSeparate: b
+    ClassData parent_data;  // kUnion: the parent root's data before
+    std::size_t withdrawn_begin = 0;
+  };
+
+  bool valid(VarId v) const { return v < nodes_.size(); }
+  Node initial_node(VarId v) const;
+  bool can_merge(VarId root_a, VarId root_b) const;
+  bool classes_separated(VarId root_a, VarId root_b) const;
+  bool has_separations(VarId root) const;
+  // True when set_a ∩ set_b holds an object other than `also_excluded` whose
+  // class is not one of `excluded_roots` (sorted).
+  bool has_object_outside(SetId set_a, SetId set_b, const std::vector<VarId>& excluded_roots,
+                          ObjectId also_excluded) const;
+  // Sorted roots of the classes separated from the class rooted at `root`.
+  std::vector<VarId> separated_roots(VarId root) const;
+  // Links the two roots; returns the record that undoes it.
+  TrailRecord unite(VarId root_a, VarId root_b);
+  void link_separated(VarId a, VarId b);
+  void rebuild();
+
   std::size_t object_count_ = 0;
+  ObjectSetTable sets_;
+  std::vector<SetId> type_sets_;  // per TypeId: the objects that fit it
+  std::vector<Node> nodes_;
+  std::vector<SetId> own_sets_;  // per node, what its own type allows
+  std::vector<bool> own_ivar_;
+  std::vector<std::vector<VarId>> separated_;  // per node, explicit partners
+  std::vector<Constraint> constraints_;        // in posting order
+  std::vector<TrailRecord> trail_;
+  std::vector<PositionedConstraint> withdrawn_;
 };
 
 }  // namespace ipem::blackboard

@@ -12,3 +12,5 @@ endfunction()
 
 add_subdirectory(blackboard)
 add_subdirectory(pddl)
+add_subdirectory(knowledge_sources)
+add_subdirectory(apps)

@@ -1,3 +1,11 @@
 ipem_add_test(pddl_tests
-  SOURCES reader_test.cc
+  SOURCES
+    lexer_sexpr_test.cc
+    domain_reader_test.cc
+    hierarchy_reader_test.cc
+    problem_reader_test.cc
+    error_cases_test.cc
+    refusal_test.cc
+    robustness_test.cc
+    benchmarks_test.cc
   LIBS ipem_pddl)

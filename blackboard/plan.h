@@ -1,0 +1,285 @@
+#pragma once
+// The partial plan of paper section 3.2 (TWEAK's, extended with the CWD and
+// execution states) as it lives on the blackboard. Every mutation goes
+// through Plan, becomes an Event in its log, is delivered to subscribers and
+// can be undone exactly; knowledge sources read it through const accessors.
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "blackboard/codesignation.h"
+#include "blackboard/events.h"
+#include "blackboard/ordering.h"
+#include "blackboard/plan_types.h"
+#include "blackboard/schema.h"
+
+namespace ipem::blackboard {
+
+// Hashes a ground atom for the CWD's "is this fact true now" lookup.
+struct GroundAtomHash {
+  std::size_t operator()(const GroundAtom& atom) const noexcept;
+};
+
+// A plan over one PlanningTask (which must outlive it). Steps, ranges and CWD
+// slots have dense ids; removal marks an entry dead and never reuses its id,
+// only undo gives ids back. BEGIN (step 0) produces the CWD, END (step 1)
+// consumes the goals, and every other step is ordered between them.
+//
+// Decomposition: expand() takes a compound step out of the active plan (it is
+// no longer alive and has no orders; its orders pass to the children) but
+// keeps it as the parent of its children, so the decomposition tree stays
+// readable for the HDDL plan printer.
+//
+// Operations that would be inconsistent (a cycle, a failing binding, a bad
+// index) return false / nullopt and record nothing. Listeners must not mutate
+// the plan; they are called after each event is applied or undone.
+class Plan {
+ public:
+  using Listener = std::function<void(const Event& event, bool undone)>;
+  using SubscriptionId = std::uint32_t;
+
+  // Builds BEGIN with the problem's init as CWD, END with the goal, and for
+  // HDDL problems the initial task network between them. Throws
+  // std::invalid_argument when the problem cannot be represented (a goal
+  // with variables, an inconsistent network constraint or ordering).
+  explicit Plan(const PlanningTask& task);
+  Plan(const Plan&) = delete;
+  Plan& operator=(const Plan&) = delete;
+  Plan(Plan&&) = default;
+  Plan& operator=(Plan&&) = default;
+  ~Plan() = default;
+
+  const PlanningTask& task() const { return *task_; }
+  const Domain& domain() const { return task_->domain; }
+  const Problem& problem() const { return task_->problem; }
+  const OrderGraph& orders() const { return order_; }
+  const Codesignation& bindings() const { return bindings_; }
+
+  // ---- steps ----
+  // New steps with one fresh variable per schema parameter (typed by it,
+  // Ivars flagged), between BEGIN and END. `bind_to`, when not empty, has one
+  // node per parameter to codesignate the argument with (kFreshVariable
+  // skips one); these and the schema's precondition equalities are owned by
+  // step_owner(step). Nullopt, recording nothing, if a binding fails or a
+  // parameter's type fits no object.
+  std::optional<StepId> add_primitive_step(ActionId action, std::span<const VarId> bind_to = {});
+  std::optional<StepId> add_compound_step(CompoundTaskId task, std::span<const VarId> bind_to = {});
+  // Excises a live step other than BEGIN/END: every range it produces or
+  // consumes, the bindings it owns, then the step and its orders.
+  bool remove_step(StepId step);
+  // Forward transitions only, of live primitive steps: unexecuted ->
+  // executing -> timed out.
+  bool set_step_state(StepId step, StepState state);
+
+  std::size_t step_count() const { return steps_.size(); }  // dead ones included
+  bool alive(StepId step) const { return step < steps_.size() && steps_[step].alive; }
+  std::vector<StepId> live_steps() const;  // ascending
+  StepKind kind(StepId step) const { return steps_[step].kind; }
+  // ActionId for primitive steps, CompoundTaskId for compound ones, 0 else.
+  std::uint32_t schema(StepId step) const { return steps_[step].schema; }
+  std::span<const VarId> args(StepId step) const { return steps_[step].args; }
+  StepState state(StepId step) const { return steps_[step].state; }
+  // BEGIN's effects are the CWD, index = CwdFactId, dead slots included (ask
+  // cwd_fact_alive). END's preconditions are the goals.
+  std::span<const PlanLiteral> preconditions(StepId step) const;
+  std::span<const PlanLiteral> effects(StepId step) const;
+
+  // ---- orders ----
+  // Adds an explicit edge; true without an event when it is already explicit.
+  bool add_order(StepId before, StepId after);
+  // Removes an explicit edge between two steps other than BEGIN/END, unless
+  // a live range from `before` to `after` relies on it.
+  bool remove_order(StepId before, StepId after);
+  bool necessarily_before(StepId a, StepId b) const { return order_.necessarily_before(a, b); }
+  bool possibly_before(StepId a, StepId b) const { return order_.possibly_before(a, b); }
+
+  // ---- codesignation ----
+  // Both refuse, besides what Codesignation refuses, a constraint after
+  // which some class could denote no object (a separation from a constant
+  // removes that object from the class).
+  bool codesignate(VarId a, VarId b, ConstraintOwner owner = kNoOwner);
+  bool separate(VarId a, VarId b, ConstraintOwner owner = kNoOwner);
+  // False, recording nothing, when `owner` holds no live constraint.
+  bool withdraw(ConstraintOwner owner);
+  // The variables of the :htn block's parameters, in order.
+  std::span<const VarId> network_variables() const { return network_variables_; }
+  // The declared type of a variable node; null for constant nodes.
+  const TypeSpec* variable_type(VarId node) const;
+  // The step whose argument a variable is (kNoStep for network variables)
+  // and the parameter index; nullopt for constant nodes.
+  std::optional<std::pair<StepId, std::uint32_t>> variable_origin(VarId node) const;
+
+  // A constraint as posted, kept for dump() and withdraw bookkeeping.
+  struct Constraint {
+    bool equal = true;  // codesignation, else separation
+    VarId lhs = 0;
+    VarId rhs = 0;
+    ConstraintOwner owner = kNoOwner;
+    bool live = true;  // false once withdrawn
+  };
+  std::span<const Constraint> constraints() const { return constraints_; }
+
+  // ---- ranges ----
+  // Posts the explicit edge producer < consumer unless it exists (an order
+  // that is only implied could vanish when the step in between is excised)
+  // and codesignates the two atoms' arguments pairwise, owned by
+  // range_owner(id). Same predicate and sign required.
+  std::optional<RangeId> add_range(StepId producer, std::uint32_t effect, StepId consumer,
+                                   std::uint32_t precondition);
+  // Removes the range and withdraws its bindings; the order stays.
+  bool remove_range(RangeId range);
+  std::size_t range_count() const { return ranges_.size(); }  // dead ones included
+  const Range& range(RangeId range) const { return ranges_[range].range; }
+  bool range_alive(RangeId range) const { return range < ranges_.size() && ranges_[range].alive; }
+  std::span<const RangeId> ranges_produced_by(StepId step) const { return steps_[step].produced; }
+  std::span<const RangeId> ranges_consumed_by(StepId step) const { return steps_[step].consumed; }
+  std::span<const RangeId> ranges_from_cwd_fact(CwdFactId fact) const { return cwd_[fact].ranges; }
+  PlanLiteral produced_literal(RangeId range) const;
+  PlanLiteral consumed_literal(RangeId range) const;
+  // A live range from BEGIN whose CWD fact was removed (the paper's
+  // unsupported range flaw; a re-added fact gets a new slot, so the range
+  // stays unsupported until it is re-linked).
+  bool range_unsupported(RangeId range) const;
+  std::vector<RangeId> unsupported_ranges() const;
+
+  // ---- current world description ----
+  // Nullopt, recording nothing, if the atom is already in the CWD or names
+  // an unknown predicate/object or has the wrong arity.
+  std::optional<CwdFactId> add_cwd_fact(const GroundAtom& atom);
+  bool remove_cwd_fact(const GroundAtom& atom);
+  std::optional<CwdFactId> find_cwd_fact(const GroundAtom& atom) const;
+  bool in_cwd(const GroundAtom& atom) const { return cwd_index_.contains(atom); }
+  std::size_t cwd_slot_count() const { return cwd_.size(); }
+  const GroundAtom& cwd_fact(CwdFactId fact) const { return cwd_[fact].atom; }
+  bool cwd_fact_alive(CwdFactId fact) const { return fact < cwd_.size() && cwd_[fact].alive; }
+
+  // ---- decomposition ----
+  // Records that live compound `step` was expanded by `method` into
+  // `children`, child i being the instance of subtask i of the method's
+  // network (same kind and schema; live, parentless, not BEGIN/END). Every
+  // explicit order of the compound is passed on to each child (OrderAdded
+  // events), then the compound leaves the active plan (StepExpanded).
+  bool expand(StepId step, MethodId method, std::vector<StepId> children);
+  bool expanded(StepId step) const { return steps_[step].expanded; }
+  std::optional<MethodId> expansion_method(StepId step) const;
+  std::span<const StepId> children(StepId step) const { return steps_[step].children; }
+  StepId parent(StepId step) const { return steps_[step].parent; }  // kNoStep for roots
+  // The steps made for the :htn subtasks, subtask order.
+  std::span<const StepId> network_steps() const { return network_steps_; }
+
+  // ---- events ----
+  const std::vector<Event>& events() const { return events_; }
+  std::size_t mark() const { return events_.size(); }
+  // Undoes the events after `mark`, newest first, notifying each (undone).
+  void undo_to(std::size_t mark);
+  SubscriptionId subscribe(EventMask kinds, Listener listener);
+  bool unsubscribe(SubscriptionId id);
+
+  // ---- text ----
+  // Canonical, deterministic text of the whole state (see plan_dump.cc).
+  std::string dump() const;
+  // `move(a, ?x12)`, `BEGIN`, `END`: arguments named as PlanNamer does.
+  std::string step_name(StepId step) const;
+
+ private:
+  friend struct PlanTestAccess;  // tests build deliberately broken plans
+
+  struct StepRecord {
+    StepRecord() = default;
+    StepRecord(const StepRecord&) = delete;  // literals point into node storage
+    StepRecord& operator=(const StepRecord&) = delete;
+    StepRecord(StepRecord&&) noexcept = default;
+    StepRecord& operator=(StepRecord&&) noexcept = default;
+
+    StepKind kind = StepKind::kPrimitive;
+    std::uint32_t schema = 0;
+    StepState state = StepState::kUnexecuted;
+    bool alive = true;
+    bool expanded = false;
+    std::vector<VarId> args;
+    std::vector<VarId> literal_nodes;   // the literals' arguments, back to back
+    std::vector<PlanLiteral> literals;  // preconditions, then effects
+    std::uint32_t precondition_count = 0;
+    std::vector<RangeId> produced;
+    std::vector<RangeId> consumed;
+    StepId parent = kNoStep;
+    MethodId method = 0;
+    std::vector<StepId> children;
+  };
+  struct RangeRecord {
+    Range range;
+    bool alive = true;
+  };
+  struct CwdRecord {
+    GroundAtom atom;
+    bool alive = true;
+    std::vector<RangeId> ranges;
+  };
+  struct VariableRecord {
+    const TypeSpec* type = nullptr;
+    StepId step = kNoStep;
+    std::uint32_t parameter = 0;
+  };
+  // What undoing one event needs besides the event itself.
+  struct UndoRecord {
+    std::size_t order_mark = 0;
+    std::size_t binding_mark = 0;
+    std::size_t constraint_count = 0;
+    std::uint32_t producer_position = 0;  // RangeRemoved: positions in the lists
+    std::uint32_t consumer_position = 0;
+    std::uint32_t fact_position = 0;
+    std::vector<std::uint32_t> withdrawn;  // BindingsWithdrawn: constraint indices
+  };
+  struct Subscription {
+    SubscriptionId id = 0;
+    EventMask kinds = kNoEvents;
+    Listener listener;
+    bool active = true;
+  };
+
+  std::optional<StepId> add_step(StepKind kind, std::uint32_t schema,
+                                 std::span<const VarId> bind_to);
+  void instantiate(StepRecord& step) const;
+  bool valid_node(VarId node) const { return node < bindings_.node_count(); }
+  VarId term_node(const Term& term, std::span<const VarId> parameters) const;
+  bool post_binding(bool equal, VarId a, VarId b, ConstraintOwner owner);
+  bool range_literals_match(StepId producer, std::uint32_t effect, StepId consumer,
+                            std::uint32_t precondition) const;
+  void build_initial_network();
+
+  UndoRecord begin_record() const;
+  // Restores the order graph, bindings and constraint list to `undo`'s marks
+  // (a failed operation's tentative work, or the tail of an undone event).
+  void rollback(const UndoRecord& undo);
+  void record(const Event& event, UndoRecord undo);
+  void revert(const Event& event, UndoRecord& undo);
+  void notify(const Event& event, bool undone);
+
+  const PlanningTask* task_;
+  OrderGraph order_;
+  Codesignation bindings_;
+  std::vector<StepRecord> steps_;
+  std::vector<RangeRecord> ranges_;
+  std::vector<CwdRecord> cwd_;
+  std::vector<PlanLiteral> begin_effects_;                               // one per CWD slot
+  std::unordered_map<GroundAtom, CwdFactId, GroundAtomHash> cwd_index_;  // live slots
+  std::vector<VariableRecord> variables_;  // indexed by node - object count
+  std::vector<Constraint> constraints_;
+  std::vector<VarId> network_variables_;
+  std::vector<StepId> network_steps_;
+
+  std::vector<Event> events_;
+  std::vector<UndoRecord> undo_;
+  std::deque<Subscription> subscriptions_;  // deque: stable while dispatching
+  SubscriptionId next_subscription_ = 1;
+  int dispatch_depth_ = 0;
+};
+
+}  // namespace ipem::blackboard

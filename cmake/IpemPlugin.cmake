@@ -1,0 +1,70 @@
+# ipem_add_plugin(NAME SOURCES src... [LIBS lib...] [OUTPUT_DIRECTORY dir])
+#
+# Builds one ipem plugin twice (see docs/plugins.md):
+#   ipem_plugin_<NAME>         MODULE NAME<suffix>, hidden visibility, linked
+#                              with the plugin API; it exports only the C entry
+#                              point ipem_plugin_info. Written to
+#                              ${IPEM_PLUGIN_OUTPUT_DIR} (the build folder the
+#                              loader searches first) unless OUTPUT_DIRECTORY
+#                              is given, and installed to lib/ipem/plugins only
+#                              in that default case.
+#   ipem_plugin_<NAME>_static  STATIC, compiled with IPEM_PLUGIN_STATIC, for
+#                              unit tests: IPEM_PLUGIN defines
+#                              ipem_plugin_info_<NAME>() there instead of the C
+#                              entry point; declare it with
+#                              IPEM_DECLARE_STATIC_PLUGIN(NAME) and pass its
+#                              result to Registry::register_static.
+# NAME must be a C identifier, since it becomes part of a function name.
+
+# Must match kPluginApiVersion in knowledge_sources/plugin_api.h (checked by a
+# static_assert in every plugin).
+set(IPEM_PLUGIN_API_VERSION 1)
+set(IPEM_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/lib/ipem/plugins")
+set(IPEM_PLUGIN_INSTALL_DIR "lib/ipem/plugins")
+
+function(ipem_add_plugin name)
+  cmake_parse_arguments(ARG "" "OUTPUT_DIRECTORY" "SOURCES;LIBS" ${ARGN})
+  if(NOT name MATCHES "^[A-Za-z_][A-Za-z0-9_]*$")
+    message(FATAL_ERROR "ipem_add_plugin: '${name}' is not a C identifier")
+  endif()
+  if(NOT ARG_SOURCES)
+    message(FATAL_ERROR "ipem_add_plugin(${name}): no SOURCES")
+  endif()
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "ipem_add_plugin(${name}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
+  set(output_dir "${IPEM_PLUGIN_OUTPUT_DIR}")
+  if(ARG_OUTPUT_DIRECTORY)
+    set(output_dir "${ARG_OUTPUT_DIRECTORY}")
+  endif()
+
+  set(module ipem_plugin_${name})
+  add_library(${module} MODULE ${ARG_SOURCES})
+  target_link_libraries(${module} PRIVATE ipem_plugin_api ${ARG_LIBS})
+  target_compile_definitions(${module} PRIVATE
+    IPEM_PLUGIN_ID=${name} IPEM_PLUGIN_API_VERSION=${IPEM_PLUGIN_API_VERSION})
+  set_target_properties(${module} PROPERTIES
+    PREFIX ""
+    OUTPUT_NAME ${name}
+    SUFFIX "${CMAKE_SHARED_MODULE_SUFFIX}"
+    # $<1:...> keeps multi-config generators from appending a config folder.
+    LIBRARY_OUTPUT_DIRECTORY "$<1:${output_dir}>"
+    CXX_VISIBILITY_PRESET hidden
+    VISIBILITY_INLINES_HIDDEN ON)
+  # GCC marks some inline variables STB_GNU_UNIQUE, which makes dlclose a
+  # no-op; without it a plugin really unloads once nothing of it is alive.
+  target_compile_options(${module} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique>)
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    # The static libraries a plugin links (blackboard, API) stay private to it.
+    target_link_options(${module} PRIVATE "LINKER:--exclude-libs,ALL")
+  endif()
+  if(NOT ARG_OUTPUT_DIRECTORY)
+    install(TARGETS ${module} LIBRARY DESTINATION ${IPEM_PLUGIN_INSTALL_DIR})
+  endif()
+
+  set(archive ipem_plugin_${name}_static)
+  add_library(${archive} STATIC ${ARG_SOURCES})
+  target_link_libraries(${archive} PUBLIC ipem_plugin_api ${ARG_LIBS})
+  target_compile_definitions(${archive} PRIVATE
+    IPEM_PLUGIN_ID=${name} IPEM_PLUGIN_STATIC IPEM_PLUGIN_API_VERSION=${IPEM_PLUGIN_API_VERSION})
+endfunction()

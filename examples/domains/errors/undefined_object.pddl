@@ -1,0 +1,7 @@
+; The goal names 'c', which is not an object.
+; Read with ../blocks/domain.pddl.
+(define (problem broken)
+  (:domain blocks)
+  (:objects a b - block t1 t2 - location)
+  (:init (on a t1) (on b t2) (clear a) (clear b))
+  (:goal (and (on a b) (on b c))))

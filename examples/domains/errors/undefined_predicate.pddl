@@ -1,0 +1,10 @@
+; The effect names a predicate 'onn' that is not declared.
+(define (domain blocks)
+  (:requirements :strips :typing)
+  (:types block location - place)
+  (:predicates (on ?b - block ?p - place) (clear ?p - place))
+  (:action move
+    :parameters (?b - block ?from - place ?to - place)
+    :precondition (and (on ?b ?from) (clear ?b) (clear ?to))
+    :effect (and (onn ?b ?to) (clear ?from) (not (on ?b ?from))))
+)

@@ -1,0 +1,7 @@
+; 'clear' takes one argument.
+; Read with ../blocks/domain.pddl.
+(define (problem broken)
+  (:domain blocks)
+  (:objects a b - block t1 t2 - location)
+  (:init (on a t1) (on b t2) (clear a b))
+  (:goal (on a b)))

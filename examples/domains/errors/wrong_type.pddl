@@ -1,0 +1,10 @@
+; ?from is a place, but the first argument of 'on' must be a block.
+(define (domain blocks)
+  (:requirements :strips :typing)
+  (:types block location - place)
+  (:predicates (on ?b - block ?p - place) (clear ?p - place))
+  (:action move
+    :parameters (?b - block ?from - place ?to - place)
+    :precondition (and (on ?from ?b) (clear ?b) (clear ?to))
+    :effect (and (on ?b ?to) (not (on ?b ?from))))
+)

@@ -1,0 +1,100 @@
+#pragma once
+// The knowledge source interface of plugin API v1: one class of flaws of the
+// paper's section 3 (unsupported precondition, unresolved conflict, ...) and
+// the fixes that remove them. Detecting flaws, building a flaw's fixes and
+// applying one are kept apart, as EUROPA splits flaw manager, handler and
+// decision: the scheduler detects in parallel, builds fixes lazily only for
+// the flaw its agenda picks, and applies one under a mark it can undo to.
+
+#include <boost/config.hpp>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blackboard/events.h"
+#include "blackboard/plan.h"
+#include "knowledge_sources/options.h"
+
+namespace ipem::knowledge_sources {
+
+// What a knowledge source tells the host before any instance exists: the
+// listing of `ipem plugins`, the scheduler's triggering and the options its
+// factory accepts all come from here.
+struct KnowledgeSourceInfo {
+  std::string name;         // unique among knowledge sources, e.g. "reduce"
+  std::string version;      // of the knowledge source, e.g. "1.0"
+  std::string description;  // one paragraph
+  std::string flaw_class;   // e.g. "unsupported-precondition"
+  // Events that can create or remove its flaws: the scheduler re-runs
+  // detect only after one of these.
+  blackboard::EventMask triggers = blackboard::kNoEvents;
+  std::vector<OptionSpec> options;
+  std::vector<std::string> fix_kinds;  // e.g. {"prior", "parallel", "new"}
+
+  friend bool operator==(const KnowledgeSourceInfo&, const KnowledgeSourceInfo&) = default;
+};
+
+// One flaw. `key` is the knowledge source's own identity of it (e.g. {step,
+// precondition}); with `source` it orders flaws deterministically whatever
+// the number of detecting threads.
+struct Flaw {
+  std::uint32_t source = 0;  // set by the host: registry index of the KS
+  std::array<std::uint32_t, 4> key{};
+
+  friend bool operator==(const Flaw&, const Flaw&) = default;
+  friend auto operator<=>(const Flaw&, const Flaw&) = default;
+};
+
+// One alternative for removing a flaw; `data` is the knowledge source's own
+// encoding of it (e.g. {producer, effect}). Non-backtrackable fixes are the
+// paper's commitments (execution, excising an unsupported range).
+struct Fix {
+  std::uint32_t kind = 0;  // index into info().fix_kinds
+  std::array<std::uint32_t, 6> data{};
+  bool backtrackable = true;
+  double cost = 0;
+
+  friend bool operator==(const Fix&, const Fix&) = default;
+};
+
+// The step ids [first, last) one detect call covers.
+struct StepRange {
+  blackboard::StepId first = 0;
+  blackboard::StepId last = 0;
+};
+
+class BOOST_SYMBOL_VISIBLE KnowledgeSource {
+ public:
+  virtual ~KnowledgeSource();
+
+  virtual const KnowledgeSourceInfo& info() const = 0;
+
+  // Appends the flaws anchored at steps in `steps` (the host splits the step
+  // ids across threads). Const, thread-safe and deterministic: the same plan
+  // and range always give the same flaws in the same order.
+  virtual void detect(const blackboard::Plan& plan, StepRange steps,
+                      std::vector<Flaw>& out) const = 0;
+
+  // The alternatives for one flaw, built only for the flaw the agenda picks;
+  // empty means unfixable.
+  virtual std::vector<Fix> fixes(const blackboard::Plan& plan, const Flaw& flaw) const = 0;
+
+  // Transforms the plan, only through Plan's mutators so that every change
+  // is an undoable event. Returns false when the fix no longer applies; the
+  // host then undoes to its mark, so a partial change is harmless.
+  virtual bool apply(blackboard::Plan& plan, const Flaw& flaw, const Fix& fix) const = 0;
+
+  // One line naming the flaw, for traces and error messages.
+  virtual std::string describe(const blackboard::Plan& plan, const Flaw& flaw) const = 0;
+};
+
+// Makes one configured instance; the options were parsed against the info's
+// specs by the host. May throw (e.g. on an inconsistent combination).
+using KnowledgeSourceFactory =
+    std::function<std::unique_ptr<KnowledgeSource>(const OptionValues& options)>;
+
+}  // namespace ipem::knowledge_sources

@@ -1,0 +1,218 @@
+// Runs the built `ipem` binary and checks exit codes, stdout and stderr.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quoted(const std::string& arg) {
+  std::string q = "'";
+  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+Result ipem(const std::vector<std::string>& args) {
+  const fs::path dir = fs::path(::testing::TempDir());
+  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const fs::path out = dir / ("ipem_" + tag + ".out");
+  const fs::path err = dir / ("ipem_" + tag + ".err");
+  std::string command = quoted(IPEM_BINARY);
+  for (const std::string& a : args) command += " " + quoted(a);
+  command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+  const int status = std::system(command.c_str());
+  Result run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = slurp(out);
+  run.err = slurp(err);
+  return run;
+}
+
+std::string example(const std::string& relative) {
+  return (fs::path(IPEM_SOURCE_DIR) / "examples" / "domains" / relative).string();
+}
+
+TEST(Cli, CheckPrintsTheSummary) {
+  const std::string domain = example("blocks/domain.pddl");
+  const std::string problem = example("blocks/sussman.pddl");
+  const Result r = ipem({"check", domain, problem});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "domain: blocks (" + domain + ")\n" + "problem: sussman (" + problem + ")\n" +
+                       "requirements: :strips :typing :negative-preconditions :equality\n"
+                       "types: 3  constants: 0  objects: 6  predicates: 2  actions: 1\n"
+                       "tasks: 0  methods: 0  init facts: 6  goals: 2  initial tasks: 0  "
+                       "ivar actions: 0\n"
+                       "ok\n");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(Cli, CheckCountsHierarchyAndIvars) {
+  const Result r = ipem({"check", example("dinner/domain.hddl"), example("dinner/sandy.hddl")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("types: 4  constants: 4  objects: 4  predicates: 8  actions: 7\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("tasks: 2  methods: 4  init facts: 5  goals: 1  initial tasks: 1  "
+                       "ivar actions: 1\nok\n"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(Cli, EveryGoodExampleChecks) {
+  for (const auto& [domain, problem] : std::vector<std::pair<std::string, std::string>>{
+           {"blocks/domain.pddl", "blocks/figure1.pddl"},
+           {"blocks/domain.pddl", "blocks/figure1-baby.pddl"},
+           {"blocks/domain.pddl", "blocks/sussman.pddl"},
+           {"dinner/domain.hddl", "dinner/sandy.hddl"},
+           {"transport/domain.hddl", "transport/two-packages.hddl"}}) {
+    const Result r = ipem({"check", example(domain), example(problem)});
+    EXPECT_EQ(r.exit_code, 0) << problem << ": " << r.err;
+    EXPECT_TRUE(r.out.ends_with("\nok\n")) << r.out;
+  }
+}
+
+TEST(Cli, CheckOfADomainAlone) {
+  const std::string domain = example("transport/domain.hddl");
+  const Result r = ipem({"check", domain});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "domain: transport (" + domain +
+                       ")\n"
+                       "requirements: :typing :hierarchy :negative-preconditions :equality\n"
+                       "types: 4  constants: 0  predicates: 4  actions: 3\n"
+                       "tasks: 2  methods: 4  ivar actions: 0\n"
+                       "ok\n");
+}
+
+TEST(Cli, InputErrorsGoToStderrWithExitCode2) {
+  const std::string domain = example("errors/undefined_predicate.pddl");
+  Result r = ipem({"check", domain, example("blocks/sussman.pddl")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, domain + ":9:19: error: undefined predicate 'onn'\n");
+
+  const std::string problem = example("errors/wrong_domain.pddl");
+  r = ipem({"check", example("blocks/domain.pddl"), problem});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(
+      r.err,
+      problem + ":4:12: error: problem is for domain 'logistics', but the domain is 'blocks' "
+                "(--allow-domain-mismatch reads it anyway)\n");
+}
+
+TEST(Cli, AllowedDomainMismatchIsAWarning) {
+  const std::string problem = example("errors/wrong_domain.pddl");
+  const Result r =
+      ipem({"check", "--allow-domain-mismatch", example("blocks/domain.pddl"), problem});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.err, problem +
+                       ":4:12: warning: problem is for domain 'logistics', but the domain is "
+                       "'blocks'\n");
+  EXPECT_TRUE(r.out.ends_with("\nok\n"));
+}
+
+TEST(Cli, MissingFileIsReportedWithoutPosition) {
+  const std::string missing = example("missing.pddl");
+  const Result r = ipem({"check", missing, missing});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, missing + ": error: cannot read file: No such file or directory\n");
+}
+
+TEST(Cli, WrongUsageExitsWith2AndShowsUsage) {
+  Result r = ipem({});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ipem: no command given\nUsage: ipem [--log-level LEVEL] COMMAND"),
+            std::string::npos)
+      << r.err;
+
+  r = ipem({"frobnicate"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ipem: unknown command 'frobnicate'\nUsage:"), std::string::npos) << r.err;
+
+  r = ipem({"check"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "ipem: check: expected DOMAIN and PROBLEM, found 0 file arguments\n"
+            "Usage: ipem check DOMAIN [PROBLEM] [--allow-domain-mismatch]\n"
+            "Run 'ipem check --help' for more.\n");
+
+  r = ipem({"check", "--bogus", "a", "b"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ipem: check: unknown option '--bogus'"), std::string::npos) << r.err;
+
+  r = ipem({"--log-level", "loud", "check"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ipem: unknown log level 'loud'"), std::string::npos) << r.err;
+}
+
+// True when `help` has a line "  NAME   SUMMARY..." (the padding depends on
+// the longest command name).
+bool lists_command(const std::string& help, const std::string& name, const std::string& summary) {
+  std::istringstream lines(help);
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.starts_with("  " + name + " ")) continue;
+    const auto text = line.find_first_not_of(' ', 2 + name.size());
+    if (text != std::string::npos && line.compare(text, summary.size(), summary) == 0) return true;
+  }
+  return false;
+}
+
+TEST(Cli, HelpListsTheCommandsFromTheTable) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--help"}, {"help"}, {"-h"}}) {
+    const Result r = ipem(args);
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_TRUE(lists_command(r.out, "check", "Read and type-check a domain and a problem"))
+        << r.out;
+    EXPECT_TRUE(lists_command(r.out, "help", "List the commands")) << r.out;
+    EXPECT_NE(r.out.find("--log-level LEVEL"), std::string::npos);
+  }
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"check", "--help"}, {"help", "check"}}) {
+    const Result r = ipem(args);
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_TRUE(r.out.starts_with("Usage: ipem check DOMAIN [PROBLEM] [--allow-domain-mismatch]\n"))
+        << r.out;
+    EXPECT_NE(r.out.find("--allow-domain-mismatch  accept"), std::string::npos);
+  }
+  const Result r = ipem({"help", "nothing"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ipem: help: unknown command 'nothing'"), std::string::npos) << r.err;
+}
+
+TEST(Cli, LogLevelSendsLogsToStderr) {
+  const std::string domain = example("blocks/domain.pddl");
+  Result r = ipem({"--log-level", "debug", "check", domain, example("blocks/sussman.pddl")});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.err.find("ipem: [debug] reading domain " + domain), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("[debug]"), std::string::npos);
+  r = ipem({"check", domain, example("blocks/sussman.pddl"), "--log-level=info"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.err, "");  // nothing is logged at info by check
+}
+
+TEST(Cli, PrintsTheVersion) {
+  const Result r = ipem({"--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(r.out.starts_with("ipem ")) << r.out;
+}
+
+}  // namespace
