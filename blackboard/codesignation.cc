@@ -329,8 +329,7 @@ bool Codesignation::separate(VarId a, VarId b, ConstraintOwner owner) {
     const VarId open = constant_a == kNoConstant ? root_a : root_b;
     const ObjectId constant = constant_a == kNoConstant ? constant_b : constant_a;
     const SetId objects = nodes_[open].data.objects;
-    if (!has_object_outside(objects, objects, separated_roots(open), constant))
-      return false;
+    if (!has_object_outside(objects, objects, separated_roots(open), constant)) return false;
   }
   link_separated(a, b);
   trail_.push_back({Change::kSeparate, a, b, {}, 0});

@@ -170,7 +170,7 @@ struct Domain {
   SourceLocation location;
   SymbolTable symbols;
   Requirements requirements;
-  std::vector<Type> types;          // types[0] is `object`
+  std::vector<Type> types;  // types[0] is `object`
   std::vector<Object> constants;
   std::vector<Predicate> predicates;
   std::vector<ActionSchema> actions;

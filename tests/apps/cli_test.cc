@@ -113,9 +113,9 @@ TEST(Cli, InputErrorsGoToStderrWithExitCode2) {
   const std::string problem = example("errors/wrong_domain.pddl");
   r = ipem({"check", example("blocks/domain.pddl"), problem});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(
-      r.err,
-      problem + ":4:12: error: problem is for domain 'logistics', but the domain is 'blocks' "
+  EXPECT_EQ(r.err,
+            problem +
+                ":4:12: error: problem is for domain 'logistics', but the domain is 'blocks' "
                 "(--allow-domain-mismatch reads it anyway)\n");
 }
 
