@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 #include <random>
 #include <string>
@@ -79,6 +80,40 @@ void BM_OrderQueries(benchmark::State& state) {
     for (const auto& [a, b] : queries) {
       benchmark::DoNotOptimize(graph.necessarily_before(a, b));
       benchmark::DoNotOptimize(graph.possibly_before(a, b));
+    }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * queries.size() * 2));
+}
+
+// The baseline the closure replaces: answer "necessarily before" by a
+// depth-first search over the explicit edges, as a planner without a
+// maintained closure must. Same graph and queries as BM_OrderQueries, so the
+// ratio of the two is the closure's payoff at each size.
+void BM_OrderQueriesBySearch(benchmark::State& state) {
+  const auto steps = static_cast<std::size_t>(state.range(0));
+  std::vector<std::vector<StepId>> successors(steps);
+  for (const auto& [a, b] : acyclic_pairs(steps, kOrdersPerStep * steps, 2))
+    successors[a].push_back(b);
+  const auto queries = random_pairs(steps, 1 << 14, 3);
+  std::vector<std::uint32_t> seen(steps, 0);
+  std::uint32_t epoch = 0;
+  std::vector<StepId> stack;
+  auto reaches = [&](StepId from, StepId to) {
+    ++epoch;
+    stack.assign(successors[from].begin(), successors[from].end());
+    while (!stack.empty()) {
+      const StepId node = stack.back();
+      stack.pop_back();
+      if (node == to) return true;
+      if (seen[node] == epoch) continue;
+      seen[node] = epoch;
+      stack.insert(stack.end(), successors[node].begin(), successors[node].end());
+    }
+    return false;
+  };
+  for (auto _ : state)
+    for (const auto& [a, b] : queries) {
+      benchmark::DoNotOptimize(reaches(a, b));
+      benchmark::DoNotOptimize(a != b && !reaches(b, a));
     }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * queries.size() * 2));
 }
@@ -232,6 +267,7 @@ void plan_sizes(benchmark::internal::Benchmark* benchmark) {
 }
 BENCHMARK(BM_OrderAddEdges)->Apply(plan_sizes);
 BENCHMARK(BM_OrderQueries)->Apply(plan_sizes);
+BENCHMARK(BM_OrderQueriesBySearch)->Apply(plan_sizes);
 BENCHMARK(BM_OrderUndo)->Apply(plan_sizes);
 BENCHMARK(BM_OrderRemoveEdge)->Apply(plan_sizes);
 BENCHMARK(BM_Codesignate)->Apply(plan_sizes);
