@@ -51,6 +51,7 @@ include(cmake/IpemPlugin.cmake)
 
 add_subdirectory(blackboard)
 add_subdirectory(knowledge_sources)
+add_subdirectory(plugins)
 add_subdirectory(scheduler)
 add_subdirectory(apps)
 

@@ -43,5 +43,6 @@ struct Command {
 // The commands, one factory each (check_command.cc, ...).
 Command check_command();
 Command plugins_command();
+Command validate_command();
 
 }  // namespace ipem::apps

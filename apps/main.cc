@@ -23,6 +23,7 @@ const std::vector<Command>& command_table() {
   static const std::vector<Command> table = {
       check_command(),
       plugins_command(),
+      validate_command(),
       Command{"help", "List the commands, or show the help of one", "ipem help [COMMAND]",
               "Without argument, lists the commands; with one, prints its usage and help.\n",
               &run_help},

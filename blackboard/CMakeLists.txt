@@ -17,3 +17,4 @@ add_library(ipem_blackboard STATIC
 target_link_libraries(ipem_blackboard PUBLIC ipem_options Boost::boost)
 
 add_subdirectory(pddl)
+add_subdirectory(solution)

@@ -13,13 +13,13 @@ constexpr std::array<EventKind, kEventKindCount> kKinds = {
     EventKind::kOrderRemoved,      EventKind::kBindingAdded,   EventKind::kSeparationAdded,
     EventKind::kBindingsWithdrawn, EventKind::kRangeAdded,     EventKind::kRangeRemoved,
     EventKind::kCwdFactAdded,      EventKind::kCwdFactRemoved, EventKind::kStepStateChanged,
-    EventKind::kStepExpanded,
+    EventKind::kStepExpanded,      EventKind::kVariableAdded,
 };
 
 constexpr std::array<std::string_view, kEventKindCount> kNames = {
-    "StepAdded",       "StepRemoved",       "OrderAdded",   "OrderRemoved", "BindingAdded",
-    "SeparationAdded", "BindingsWithdrawn", "RangeAdded",   "RangeRemoved", "CwdFactAdded",
-    "CwdFactRemoved",  "StepStateChanged",  "StepExpanded",
+    "StepAdded",       "StepRemoved",       "OrderAdded",   "OrderRemoved",  "BindingAdded",
+    "SeparationAdded", "BindingsWithdrawn", "RangeAdded",   "RangeRemoved",  "CwdFactAdded",
+    "CwdFactRemoved",  "StepStateChanged",  "StepExpanded", "VariableAdded",
 };
 
 bool equal_folded(std::string_view a, std::string_view b) {
@@ -127,6 +127,9 @@ std::string describe_event(const Event& event) {
       break;
     case EventKind::kStepExpanded:
       text << ' ' << step_text(event.step) << " method " << event.method;
+      break;
+    case EventKind::kVariableAdded:
+      text << " node " << event.lhs;
       break;
   }
   return text.str();

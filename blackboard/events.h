@@ -28,8 +28,9 @@ enum class EventKind : std::uint8_t {
   kCwdFactRemoved,
   kStepStateChanged,
   kStepExpanded,
+  kVariableAdded,
 };
-inline constexpr std::size_t kEventKindCount = 13;
+inline constexpr std::size_t kEventKindCount = 14;
 
 // A set of event kinds, one bit per kind.
 using EventMask = std::uint32_t;
@@ -70,6 +71,7 @@ std::string describe_event_mask(EventMask mask);
 //   StepStateChanged                step, old_state, new_state
 //   StepExpanded                    step (the compound), method; the children
 //                                   are Plan::children(step)
+//   VariableAdded                   lhs (the new node, of no step)
 // Unused fields keep their defaults, so events compare field by field.
 struct Event {
   EventKind kind = EventKind::kStepAdded;

@@ -327,6 +327,17 @@ bool Plan::withdraw(ConstraintOwner owner) {
   return true;
 }
 
+VarId Plan::add_variable(const TypeSpec& type) {
+  UndoRecord undo = begin_record();
+  const VarId node = bindings_.add_variable(type);
+  variables_.push_back({&type, kNoStep, kNoParameter});
+  Event event;
+  event.kind = EventKind::kVariableAdded;
+  event.lhs = node;
+  record(event, std::move(undo));
+  return node;
+}
+
 const TypeSpec* Plan::variable_type(VarId node) const {
   if (node < bindings_.object_count() || !valid_node(node)) return nullptr;
   return variables_[node - bindings_.object_count()].type;

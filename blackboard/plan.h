@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -108,12 +109,18 @@ class Plan {
   bool separate(VarId a, VarId b, ConstraintOwner owner = kNoOwner);
   // False, recording nothing, when `owner` holds no live constraint.
   bool withdraw(ConstraintOwner owner);
+  // A fresh variable of no step, typed by `type` (which must outlive the
+  // plan): e.g. a method parameter that an expansion shares among its
+  // subtasks. One VariableAdded event; undo takes the node back.
+  VarId add_variable(const TypeSpec& type);
   // The variables of the :htn block's parameters, in order.
   std::span<const VarId> network_variables() const { return network_variables_; }
   // The declared type of a variable node; null for constant nodes.
   const TypeSpec* variable_type(VarId node) const;
-  // The step whose argument a variable is (kNoStep for network variables)
-  // and the parameter index; nullopt for constant nodes.
+  // The step whose argument a variable is and the parameter index: (kNoStep,
+  // i) for the :htn block's i-th parameter, (kNoStep, kNoParameter) for a
+  // variable made by add_variable; nullopt for constant nodes.
+  static constexpr std::uint32_t kNoParameter = std::numeric_limits<std::uint32_t>::max();
   std::optional<std::pair<StepId, std::uint32_t>> variable_origin(VarId node) const;
 
   // A constraint as posted, kept for dump() and withdraw bookkeeping.
@@ -133,6 +140,36 @@ class Plan {
   // range_owner(id). Same predicate and sign required.
   std::optional<RangeId> add_range(StepId producer, std::uint32_t effect, StepId consumer,
                                    std::uint32_t precondition);
+  // A closed-world range: BEGIN supports the NEGATIVE precondition
+  // `precondition` of `consumer` because its atom differs from every CWD
+  // fact (PDDL's init is complete). Recorded as a Range with producer BEGIN
+  // and effect kClosedWorldEffect, with the explicit edge BEGIN < consumer.
+  // For each live CWD fact of the predicate that still possibly codesignates
+  // with the atom and leaves exactly one argument position open (the others
+  // already necessarily equal), it posts, owned by range_owner(id), the
+  // separation of that argument from the fact's object. Nullopt, recording
+  // nothing, when the precondition is positive, some live fact necessarily
+  // codesignates with the atom, the separations are inconsistent, or some
+  // live fact leaves two or more positions open: the caller must choose
+  // first (post one such separation, e.g. owned by
+  // range_owner(range_count()) so that the range adopts it).
+  std::optional<RangeId> add_closed_world_range(StepId consumer, std::uint32_t precondition);
+  bool closed_world(RangeId range) const {
+    return ranges_[range].range.producer == kBeginStep &&
+           ranges_[range].range.effect == kClosedWorldEffect;
+  }
+  // A closed-world range was made against CWD slots [0, horizon): those it
+  // must keep apart from its atom. A fact that arrives later and only
+  // possibly codesignates with the atom leaves the range fine as the
+  // bindings stand; one that necessarily does makes it unsupported.
+  CwdFactId closed_world_horizon(RangeId range) const { return ranges_[range].cwd_horizon; }
+  // The argument positions at which an atom with arguments `args` and CWD
+  // fact `fact` possibly but not necessarily agree, ascending; nullopt when
+  // some position can never agree (the atoms necessarily differ). Empty
+  // means the atoms necessarily codesignate. `args` must have the fact's
+  // arity.
+  std::optional<std::vector<std::uint32_t>> open_positions(std::span<const VarId> args,
+                                                           CwdFactId fact) const;
   // Removes the range and withdraws its bindings; the order stays.
   bool remove_range(RangeId range);
   std::size_t range_count() const { return ranges_.size(); }  // dead ones included
@@ -141,11 +178,14 @@ class Plan {
   std::span<const RangeId> ranges_produced_by(StepId step) const { return steps_[step].produced; }
   std::span<const RangeId> ranges_consumed_by(StepId step) const { return steps_[step].consumed; }
   std::span<const RangeId> ranges_from_cwd_fact(CwdFactId fact) const { return cwd_[fact].ranges; }
+  // For a closed-world range, what BEGIN supplies is the consumed literal.
   PlanLiteral produced_literal(RangeId range) const;
   PlanLiteral consumed_literal(RangeId range) const;
   // A live range from BEGIN whose CWD fact was removed (the paper's
   // unsupported range flaw; a re-added fact gets a new slot, so the range
-  // stays unsupported until it is re-linked).
+  // stays unsupported until it is re-linked), or a live closed-world range
+  // whose atom a live CWD fact now necessarily codesignates with (the world
+  // added it).
   bool range_unsupported(RangeId range) const;
   std::vector<RangeId> unsupported_ranges() const;
 
@@ -216,6 +256,7 @@ class Plan {
   struct RangeRecord {
     Range range;
     bool alive = true;
+    CwdFactId cwd_horizon = 0;  // closed-world ranges: cwd_.size() when made
   };
   struct CwdRecord {
     GroundAtom atom;

@@ -87,8 +87,13 @@ std::string Plan::dump() const {
   out << "ranges\n";
   for (const RangeRecord& record : ranges_) {
     const Range& r = record.range;
-    out << "  r" << r.id << " s" << r.producer << (r.producer == kBeginStep ? " fact f" : " eff ")
-        << r.effect << " -> s" << r.consumer << " pre " << r.precondition;
+    out << "  r" << r.id << " s" << r.producer;
+    if (closed_world(r.id)) {
+      out << " closed-world";
+    } else {
+      out << (r.producer == kBeginStep ? " fact f" : " eff ") << r.effect;
+    }
+    out << " -> s" << r.consumer << " pre " << r.precondition;
     if (record.alive) {
       out << " " << names.literal(produced_literal(r.id));
       if (range_unsupported(r.id)) out << " unsupported";

@@ -45,6 +45,7 @@ void Plan::revert(const Event& event, UndoRecord& undo) {
     case EventKind::kOrderRemoved:
     case EventKind::kBindingAdded:
     case EventKind::kSeparationAdded:
+    case EventKind::kVariableAdded:
       break;  // the marks below restore them
     case EventKind::kBindingsWithdrawn:
       for (std::uint32_t i : undo.withdrawn) constraints_[i].live = true;
@@ -53,7 +54,8 @@ void Plan::revert(const Event& event, UndoRecord& undo) {
       const Range& range = ranges_.back().range;
       steps_[range.producer].produced.pop_back();
       steps_[range.consumer].consumed.pop_back();
-      if (range.producer == kBeginStep) cwd_[range.effect].ranges.pop_back();
+      if (range.producer == kBeginStep && range.effect != kClosedWorldEffect)
+        cwd_[range.effect].ranges.pop_back();
       ranges_.pop_back();
       break;
     }
@@ -64,7 +66,8 @@ void Plan::revert(const Event& event, UndoRecord& undo) {
       };
       restore(steps_[range.producer].produced, undo.producer_position);
       restore(steps_[range.consumer].consumed, undo.consumer_position);
-      if (range.producer == kBeginStep) restore(cwd_[range.effect].ranges, undo.fact_position);
+      if (range.producer == kBeginStep && range.effect != kClosedWorldEffect)
+        restore(cwd_[range.effect].ranges, undo.fact_position);
       ranges_[event.range].alive = true;
       break;
     }

@@ -75,7 +75,7 @@ bool Plan::remove_range(RangeId range) {
   UndoRecord undo = begin_record();
   undo.producer_position = erase_at(steps_[removed.producer].produced, range);
   undo.consumer_position = erase_at(steps_[removed.consumer].consumed, range);
-  if (removed.producer == kBeginStep)
+  if (removed.producer == kBeginStep && removed.effect != kClosedWorldEffect)
     undo.fact_position = erase_at(cwd_[removed.effect].ranges, range);
   ranges_[range].alive = false;
   Event event;
@@ -87,6 +87,7 @@ bool Plan::remove_range(RangeId range) {
 }
 
 PlanLiteral Plan::produced_literal(RangeId range) const {
+  if (closed_world(range)) return consumed_literal(range);
   const Range& r = ranges_[range].range;
   return effects(r.producer)[r.effect];
 }
@@ -99,7 +100,77 @@ PlanLiteral Plan::consumed_literal(RangeId range) const {
 bool Plan::range_unsupported(RangeId range) const {
   if (!range_alive(range)) return false;
   const Range& r = ranges_[range].range;
-  return r.producer == kBeginStep && !cwd_fact_alive(r.effect);
+  if (r.producer != kBeginStep) return false;
+  if (r.effect != kClosedWorldEffect) return !cwd_fact_alive(r.effect);
+  // Only a ground atom necessarily codesignates with a fact, so one lookup
+  // of the atom as the bindings ground it answers for the whole CWD.
+  const PlanLiteral needed = consumed_literal(range);
+  GroundAtom atom{needed.predicate, {}};
+  for (VarId arg : needed.args) {
+    const std::optional<ObjectId> value = bindings_.value(arg);
+    if (!value) return false;
+    atom.args.push_back(*value);
+  }
+  return in_cwd(atom);
+}
+
+// ---- closed-world ranges ----
+
+std::optional<std::vector<std::uint32_t>> Plan::open_positions(std::span<const VarId> args,
+                                                               CwdFactId fact) const {
+  const GroundAtom& atom = cwd_[fact].atom;
+  std::vector<std::uint32_t> open;
+  for (std::uint32_t i = 0; i < args.size() && i < atom.args.size(); ++i) {
+    if (bindings_.necessarily_codesignate(args[i], atom.args[i])) continue;
+    // can_denote rather than possibly_codesignate: an Ivar may still be
+    // sensed to be the fact's object although planning may not bind it.
+    if (!bindings_.can_denote(args[i], atom.args[i])) return std::nullopt;
+    open.push_back(i);
+  }
+  return open;
+}
+
+std::optional<RangeId> Plan::add_closed_world_range(StepId consumer, std::uint32_t precondition) {
+  if (!alive(consumer) || consumer == kBeginStep || precondition >= preconditions(consumer).size())
+    return std::nullopt;
+  const PlanLiteral needed = preconditions(consumer)[precondition];
+  if (needed.positive) return std::nullopt;
+  std::vector<std::pair<VarId, ObjectId>> separations;
+  for (CwdFactId f = 0; f < cwd_.size(); ++f) {
+    const GroundAtom& atom = cwd_[f].atom;
+    if (!cwd_[f].alive || atom.predicate != needed.predicate ||
+        atom.args.size() != needed.args.size())
+      continue;
+    const std::optional<std::vector<std::uint32_t>> open = open_positions(needed.args, f);
+    if (!open) continue;                         // necessarily different already
+    if (open->size() != 1) return std::nullopt;  // the same atom, or a choice to make
+    separations.emplace_back(needed.args[open->front()], atom.args[open->front()]);
+  }
+  const auto id = static_cast<RangeId>(ranges_.size());
+  const bool needs_order = !order_.has_edge(kBeginStep, consumer);
+  {
+    const UndoRecord probe = begin_record();
+    bool consistent = !needs_order || order_.add_edge(kBeginStep, consumer);
+    for (std::size_t i = 0; consistent && i < separations.size(); ++i)
+      consistent =
+          post_binding(false, separations[i].first, separations[i].second, range_owner(id));
+    rollback(probe);
+    if (!consistent) return std::nullopt;
+  }
+  if (needs_order) add_order(kBeginStep, consumer);
+  for (const auto& [variable, object] : separations) separate(variable, object, range_owner(id));
+
+  UndoRecord undo = begin_record();
+  ranges_.push_back({{id, kBeginStep, kClosedWorldEffect, consumer, precondition},
+                     true,
+                     static_cast<CwdFactId>(cwd_.size())});
+  steps_[kBeginStep].produced.push_back(id);
+  steps_[consumer].consumed.push_back(id);
+  Event event;
+  event.kind = EventKind::kRangeAdded;
+  event.range = id;
+  record(event, std::move(undo));
+  return id;
 }
 
 std::vector<RangeId> Plan::unsupported_ranges() const {

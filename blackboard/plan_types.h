@@ -77,6 +77,11 @@ struct Range {
   std::uint32_t precondition = 0;
 };
 
+// Range::effect of a closed-world range (Plan::add_closed_world_range):
+// BEGIN supports a negative precondition because its atom is absent from
+// the CWD. PDDL's init is complete, so what it does not list is false.
+inline constexpr std::uint32_t kClosedWorldEffect = std::numeric_limits<std::uint32_t>::max();
+
 // Owners of the bindings the plan posts for its own structures, so removing
 // a step or range withdraws exactly what it added. Knowledge sources choose
 // their owners below kFirstStepOwner (0 is kNoOwner: never withdrawn).

@@ -75,6 +75,10 @@ class Checker {
       report(where + "producer " + step(range.producer) + " is not necessarily before consumer " +
              step(range.consumer));
     check_range_indexes(r, where);
+    if (range.effect == kClosedWorldEffect) {
+      check_closed_world_range(r, where);
+      return;
+    }
 
     if (range.effect >= plan_.effects(range.producer).size()) {
       report(where +
@@ -104,6 +108,40 @@ class Checker {
                " does not necessarily codesignate");
   }
 
+  // BEGIN supports `not p(...)` while p(...) differs from the CWD facts the
+  // range was made against; later facts are the world's news (a necessary
+  // match is the unsupported-range flaw, a possible one is fine for now).
+  void check_closed_world_range(RangeId r, const std::string& where) {
+    const Range& range = plan_.range(r);
+    if (range.producer != kBeginStep) {
+      report(where + "only BEGIN can support by the closed world, not " + step(range.producer));
+      return;
+    }
+    if (range.precondition >= plan_.preconditions(range.consumer).size()) {
+      report(where + step(range.consumer) + " has no precondition " +
+             std::to_string(range.precondition));
+      return;
+    }
+    const PlanLiteral needed = plan_.consumed_literal(r);
+    if (needed.positive) {
+      report(where + "the closed world cannot support the positive precondition " +
+             names_.literal(needed) + " of s" + std::to_string(range.consumer));
+      return;
+    }
+    const CwdFactId horizon =
+        std::min<CwdFactId>(plan_.closed_world_horizon(r), plan_.cwd_slot_count());
+    for (CwdFactId f = 0; f < horizon; ++f) {
+      const GroundAtom& fact = plan_.cwd_fact(f);
+      if (!plan_.cwd_fact_alive(f) || fact.predicate != needed.predicate ||
+          fact.args.size() != needed.args.size())
+        continue;
+      if (plan_.open_positions(needed.args, f))
+        report(where + "precondition " + names_.literal(needed) + " of s" +
+               std::to_string(range.consumer) + " does not necessarily differ from CWD fact f" +
+               std::to_string(f) + " " + names_.atom(fact));
+    }
+  }
+
   // The per-step and per-fact lists that answer "ranges of s" quickly.
   void check_range_indexes(RangeId r, const std::string& where) {
     const Range& range = plan_.range(r);
@@ -123,7 +161,9 @@ class Checker {
     std::string text = names_.raw_node(v);
     if (const auto origin = plan_.variable_origin(v)) {
       const auto [s, parameter] = *origin;
-      if (s == kNoStep) {
+      if (s == kNoStep && parameter == Plan::kNoParameter) {
+        text += " (a variable of no step)";
+      } else if (s == kNoStep) {
         text += " (:htn parameter " + std::to_string(parameter + 1) + ")";
       } else {
         text += " (argument " + std::to_string(parameter + 1) + " of " + step(s) + ")";

@@ -22,8 +22,11 @@ namespace ipem::blackboard {
 // a step or index that does not exist; a class that can denote no object, a
 // step argument bound to a constant outside its type, an Ivar bound to a
 // constant; a posted constraint that does not hold; an order or range on a
-// step that is not live. A range from BEGIN whose fact left the CWD is not
-// ill-formed: that is the unsupported-range flaw (Plan::unsupported_ranges).
+// step that is not live; a closed-world range whose atom does not
+// necessarily differ from a live CWD fact it was made against. A range from
+// BEGIN whose fact left the CWD, or a closed-world range whose atom a new
+// fact matches, is not ill-formed: that is the unsupported-range flaw
+// (Plan::unsupported_ranges).
 std::vector<std::string> check_well_formed(const Plan& plan);
 
 // A cycle among `edges` over nodes [0, node_count), as the nodes along it

@@ -1,0 +1,89 @@
+// `ipem validate DOMAIN PROBLEM PLAN`: check a solution plan independently
+// of the planner (blackboard/solution/validator.h).
+
+#include <spdlog/spdlog.h>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "apps/command.h"
+#include "blackboard/pddl/reader.h"
+#include "blackboard/solution/plan_reader.h"
+#include "blackboard/solution/validator.h"
+
+namespace ipem::apps {
+namespace {
+
+// A plan that was read but does not solve the problem. It shares its value
+// with kExitInternalError because the IPC validators exit 1 for an invalid
+// plan; `validate` has no other use for 1.
+constexpr int kExitInvalidPlan = 1;
+
+void print_diagnostic(std::ostream& err, const pddl::Diagnostic& d, std::string_view severity) {
+  err << d.where() << ": " << severity << ": " << d.message << "\n";
+}
+
+int run_validate(const std::vector<std::string>& args, CommandIo io) {
+  std::vector<std::string> files;
+  pddl::ReadOptions options;
+  bool verbose = false;
+  for (const std::string& arg : args) {
+    if (arg == "--allow-domain-mismatch") {
+      options.allow_domain_mismatch = true;
+    } else if (arg == "--verbose" || arg == "-v") {
+      verbose = true;
+    } else if (arg.size() > 1 && arg[0] == '-') {
+      throw UsageError("unknown option '" + arg + "'");
+    } else {
+      files.push_back(arg);
+    }
+  }
+  if (files.size() != 3)
+    throw UsageError("expected DOMAIN, PROBLEM and PLAN, found " + std::to_string(files.size()) +
+                     " file argument" + (files.size() == 1 ? "" : "s"));
+
+  auto logger = spdlog::get("ipem");
+  std::vector<pddl::Diagnostic> warnings;
+  options.warnings = &warnings;
+  try {
+    if (logger) logger->debug("reading {} and {}", files[0], files[1]);
+    const blackboard::PlanningTask task = pddl::read_files(files[0], files[1], options);
+    for (const auto& w : warnings) print_diagnostic(io.err, w, "warning");
+    if (logger) logger->debug("reading plan {}", files[2]);
+    const solution::SolutionPlan plan = solution::read_plan_file(task, files[2]);
+    solution::ValidateOptions validate_options;
+    if (verbose) validate_options.trace = &io.out;
+    const solution::Verdict verdict = solution::validate(task, plan, validate_options);
+    io.out << verdict.str() << "\n";
+    return verdict.valid ? kExitOk : kExitInvalidPlan;
+  } catch (const pddl::ReadError& e) {
+    for (const auto& w : warnings) print_diagnostic(io.err, w, "warning");
+    print_diagnostic(io.err, e.diagnostic(), "error");
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+Command validate_command() {
+  return Command{
+      "validate", "Check that a plan solves a problem, independently of the planner",
+      "ipem validate DOMAIN PROBLEM PLAN [--allow-domain-mismatch] [--verbose]",
+      "Reads a domain, a problem and a plan, and checks the plan with ground states only\n"
+      "(closed world: apply deletes, then adds). A PDDL problem takes one '(action arg ...)'\n"
+      "per line; a problem with an initial task network takes the IPC 2020 HTN format\n"
+      "('==>', the steps, 'root ...', one 'ID task args -> method children' line per\n"
+      "decomposed task, '<=='), whose decomposition must refine the :htn network.\n"
+      "Prints 'valid' and exits 0, or 'plan is not valid: ' and the first violation\n"
+      "and exits 1. Input that cannot be read is reported as 'FILE:LINE:COL: error:\n"
+      "MESSAGE' on stderr with exit 2. The formats and rules are in docs/plans.md.\n"
+      "\n"
+      "Options:\n"
+      "  --allow-domain-mismatch  accept a problem whose (:domain NAME) differs from the\n"
+      "                           domain's name (reported as a warning)\n"
+      "  --verbose, -v            print every step's state change before the verdict\n",
+      &run_validate};
+}
+
+}  // namespace ipem::apps

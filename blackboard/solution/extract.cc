@@ -1,0 +1,105 @@
+#include "blackboard/solution/extract.h"
+
+#include <unordered_map>
+
+#include "blackboard/plan_graph.h"
+#include "blackboard/solution/grounding.h"
+
+namespace ipem::solution {
+
+namespace bb = ipem::blackboard;
+
+namespace {
+
+std::string step_label(const bb::Plan& plan, bb::StepId step) {
+  return "s" + std::to_string(step) + " " + plan.step_name(step);
+}
+
+// One extraction: collects the steps and the tree, grounds, numbers.
+class Extractor {
+ public:
+  explicit Extractor(const bb::Plan& plan) : plan_(plan) {}
+
+  SolutionPlan extract() {
+    for (bb::StepId step : plan_.live_steps())
+      if (plan_.kind(step) == bb::StepKind::kCompound)
+        throw ExtractionError("step " + step_label(plan_, step) +
+                              " is a compound task that was never expanded");
+    for (bb::StepId step : bb::topological_order(plan_))
+      if (plan_.kind(step) == bb::StepKind::kPrimitive) primitives_.push_back(step);
+    const bool hierarchical = plan_.problem().has_htn;
+    if (hierarchical)
+      for (bb::StepId root : plan_.network_steps()) collect_tree(root);
+
+    std::vector<bb::VarId> nodes;
+    for (bb::StepId step : primitives_)
+      nodes.insert(nodes.end(), plan_.args(step).begin(), plan_.args(step).end());
+    for (bb::StepId step : compounds_)
+      nodes.insert(nodes.end(), plan_.args(step).begin(), plan_.args(step).end());
+    nodes.insert(nodes.end(), plan_.network_variables().begin(), plan_.network_variables().end());
+    values_ = ground_classes(plan_, nodes);
+
+    SolutionPlan solution;
+    solution.hierarchical = hierarchical;
+    for (std::size_t i = 0; i < primitives_.size(); ++i) {
+      id_of_.emplace(primitives_[i], static_cast<TaskId>(i));
+      solution.steps.push_back(
+          {static_cast<TaskId>(i), plan_.schema(primitives_[i]), ground(primitives_[i])});
+    }
+    for (std::size_t i = 0; i < compounds_.size(); ++i)
+      id_of_.emplace(compounds_[i], static_cast<TaskId>(primitives_.size() + i));
+    if (!hierarchical) return solution;
+    for (bb::StepId root : plan_.network_steps()) solution.roots.push_back(id_of_.at(root));
+    for (bb::StepId step : compounds_) {
+      Decomposition d;
+      d.id = id_of_.at(step);
+      d.task = plan_.schema(step);
+      d.args = ground(step);
+      d.method = *plan_.expansion_method(step);
+      for (bb::StepId child : plan_.children(step)) d.children.push_back(id_of_.at(child));
+      solution.decompositions.push_back(std::move(d));
+    }
+    return solution;
+  }
+
+ private:
+  // Depth-first, parents before children: the IPC numbering of compounds.
+  void collect_tree(bb::StepId root) {
+    std::vector<bb::StepId> stack{root};
+    while (!stack.empty()) {
+      const bb::StepId step = stack.back();
+      stack.pop_back();
+      if (plan_.kind(step) == bb::StepKind::kPrimitive) {
+        if (!plan_.alive(step))
+          throw ExtractionError("step " + step_label(plan_, step) +
+                                " of the decomposition is no longer in the plan");
+        continue;
+      }
+      if (!plan_.expanded(step))
+        throw ExtractionError("compound step " + step_label(plan_, step) +
+                              " was removed without being expanded");
+      compounds_.push_back(step);
+      const std::span<const bb::StepId> children = plan_.children(step);
+      stack.insert(stack.end(), children.rbegin(), children.rend());
+    }
+  }
+
+  std::vector<bb::ObjectId> ground(bb::StepId step) const {
+    std::vector<bb::ObjectId> objects;
+    for (bb::VarId arg : plan_.args(step))
+      objects.push_back(values_.at(plan_.bindings().find(arg)));
+    return objects;
+  }
+
+  const bb::Plan& plan_;
+  std::vector<bb::StepId> primitives_;  // in execution order
+  std::vector<bb::StepId> compounds_;   // depth-first from the roots
+  std::unordered_map<bb::VarId, bb::ObjectId> values_;
+  std::unordered_map<bb::StepId, TaskId> id_of_;
+};
+
+}  // namespace
+
+SolutionPlan extract_solution(const bb::Plan& plan) { return Extractor(plan).extract(); }
+
+}  // namespace ipem::solution

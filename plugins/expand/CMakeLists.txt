@@ -1,0 +1,3 @@
+ipem_add_plugin(expand
+  SOURCES expand_plugin.cc expand.cc
+  LIBS ipem_plugins_common)

@@ -1,0 +1,45 @@
+#pragma once
+// `linearize` (paper 3.2.2): the unresolved-conflict flaw, a step that may
+// clobber a protection range, fixed by promotion or demotion.
+//
+// Flaw: a live range R protecting literal L (producer P, consumer C) and a
+// live primitive step A, not P and not C, with an effect of L's predicate
+// and the opposite sign whose atom NECESSARILY codesignates with L's (the
+// paper's narrow definition; option `codesignation=possible` takes TWEAK's
+// wider one, possible codesignation), A possibly after P and possibly
+// before C. For a closed-world range (L = not p(...), supported by BEGIN
+// because p(...) is absent from the CWD) the clobber is A's positive effect
+// p(...). A step never threatens a range it produces or consumes (its own
+// precondition/effect pairs are not threats). An executing step still
+// threatens: it predicts effects (paper 3.3); a timed-out one does not, it
+// expects nothing more and waits to be excised.
+//   Flaw::key = {A, effect index, range id, 0}, anchored at A.
+//
+// Fixes (Fix::kind indexes {"promote", "demote", "separate"}, cost 1 each,
+// every one adding one constraint):
+//   promote   data {C, A}: add_order(C, A), A after the consumer; not when C
+//             is END, and only if possibly_before(C, A), so that the order
+//             stays acyclic.
+//   demote    data {A, P}: add_order(A, P), A before the producer; not when
+//             P is BEGIN, and only if possibly_before(A, P).
+//   separate  only with codesignation=possible: data {position, A's
+//             argument node, L's argument node}, one fix per argument
+//             position where the two atoms possibly but not necessarily
+//             codesignate: separate() those nodes, owned by range_owner(R),
+//             so the separation goes when the range does (TWEAK's
+//             separation).
+// apply returns false when the threat is gone or the constraint cannot be
+// posted.
+
+#include "knowledge_sources/plugin_api.h"
+
+namespace ipem::plugins::linearize {
+
+inline constexpr std::uint32_t kPromote = 0;  // Fix::kind values, as in the info
+inline constexpr std::uint32_t kDemote = 1;
+inline constexpr std::uint32_t kSeparate = 2;
+
+knowledge_sources::KnowledgeSourceInfo linearize_info();
+knowledge_sources::KnowledgeSourceFactory linearize_factory();
+
+}  // namespace ipem::plugins::linearize

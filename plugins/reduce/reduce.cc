@@ -1,0 +1,225 @@
+#include "plugins/reduce/reduce.h"
+
+#include <memory>
+#include <sstream>
+
+#include "blackboard/plan_names.h"
+#include "plugins/common/literal_match.h"
+#include "plugins/reduce/closed_world.h"
+#include "plugins/reduce/reachability.h"
+
+namespace ipem::plugins::reduce {
+namespace {
+
+namespace bb = ipem::blackboard;
+using knowledge_sources::Fix;
+using knowledge_sources::Flaw;
+using knowledge_sources::KnowledgeSource;
+using knowledge_sources::KnowledgeSourceInfo;
+using knowledge_sources::OptionValues;
+using knowledge_sources::StepRange;
+
+constexpr double kPriorCost = 0;
+constexpr double kParallelCost = 1;
+constexpr double kNewCost = 2;
+
+// Steps whose preconditions still have to be supported.
+bool is_consumer(const bb::Plan& plan, bb::StepId step) {
+  if (!plan.alive(step)) return false;
+  const bb::StepKind kind = plan.kind(step);
+  return kind == bb::StepKind::kEnd ||
+         (kind == bb::StepKind::kPrimitive && plan.state(step) == bb::StepState::kUnexecuted);
+}
+
+// Steps whose effects may support a precondition: a timed-out step is
+// about to be excised, and its ranges with it.
+bool is_producer(const bb::Plan& plan, bb::StepId step) {
+  return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
+         plan.state(step) != bb::StepState::kTimedOut;
+}
+
+bool supported(const bb::Plan& plan, bb::StepId consumer, std::uint32_t precondition) {
+  for (bb::RangeId r : plan.ranges_consumed_by(consumer))
+    if (plan.range_alive(r) && plan.range(r).precondition == precondition) return true;
+  return false;
+}
+
+bool unsupported(const bb::Plan& plan, bb::StepId consumer, std::uint32_t precondition) {
+  return is_consumer(plan, consumer) && precondition < plan.preconditions(consumer).size() &&
+         !supported(plan, consumer, precondition);
+}
+
+bool same_kind(const bb::PlanLiteral& a, const bb::PlanLiteral& b) {
+  return a.predicate == b.predicate && a.positive == b.positive && a.args.size() == b.args.size();
+}
+
+class Reduce final : public KnowledgeSource {
+ public:
+  explicit Reduce(const OptionValues& options)
+      : info_(reduce_info()),
+        prune_unreachable_(options.get_bool("prune-unreachable")),
+        new_in_htn_(options.get_bool("new-in-htn")) {}
+
+  const KnowledgeSourceInfo& info() const override { return info_; }
+
+  void detect(const bb::Plan& plan, StepRange steps, std::vector<Flaw>& out) const override {
+    const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
+    std::vector<bool> covered;
+    for (bb::StepId step = steps.first; step < last; ++step) {
+      if (!is_consumer(plan, step)) continue;
+      covered.assign(plan.preconditions(step).size(), false);
+      for (bb::RangeId r : plan.ranges_consumed_by(step))
+        if (plan.range_alive(r) && plan.range(r).precondition < covered.size())
+          covered[plan.range(r).precondition] = true;
+      for (std::uint32_t i = 0; i < covered.size(); ++i)
+        if (!covered[i]) out.push_back(Flaw{0, {step, i, 0, 0}});
+    }
+  }
+
+  std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
+    const bb::StepId consumer = flaw.key[0];
+    const std::uint32_t precondition = flaw.key[1];
+    if (!unsupported(plan, consumer, precondition)) return {};
+    const bb::PlanLiteral needed = plan.preconditions(consumer)[precondition];
+    const bb::Codesignation& bindings = plan.bindings();
+    std::vector<Fix> out;
+
+    if (needed.positive) {
+      for (bb::CwdFactId f = 0; f < plan.cwd_slot_count(); ++f) {
+        if (!plan.cwd_fact_alive(f)) continue;
+        const bb::GroundAtom& fact = plan.cwd_fact(f);
+        if (fact.predicate == needed.predicate &&
+            common::possibly_codesignate_all(bindings, fact.args, needed.args))
+          out.push_back(Fix{kPrior, {bb::kBeginStep, f}, true, kPriorCost});
+      }
+    } else {
+      closed_world_fixes(plan, consumer, precondition, kPrior, out);
+    }
+
+    std::vector<Fix> parallel;
+    for (bb::StepId producer : plan.live_steps()) {
+      if (producer == consumer || !is_producer(plan, producer) ||
+          !plan.possibly_before(producer, consumer))
+        continue;
+      const bool prior = plan.necessarily_before(producer, consumer);
+      const std::span<const bb::PlanLiteral> effects = plan.effects(producer);
+      for (std::uint32_t e = 0; e < effects.size(); ++e) {
+        if (!same_kind(effects[e], needed) ||
+            !common::possibly_codesignate_all(bindings, effects[e].args, needed.args))
+          continue;
+        if (prior) {
+          out.push_back(Fix{kPrior, {producer, e}, true, kPriorCost});
+        } else {
+          parallel.push_back(Fix{kParallel, {producer, e}, true, kParallelCost});
+        }
+      }
+    }
+    out.insert(out.end(), parallel.begin(), parallel.end());
+
+    if (new_allowed(plan)) {
+      const bb::Domain& domain = plan.domain();
+      const std::shared_ptr<const RelaxedReachability> reachability =
+          prune_unreachable_ ? reachability_.get(plan.task()) : nullptr;
+      for (bb::ActionId a = 0; a < domain.actions.size(); ++a) {
+        if (reachability && !reachability->reachable(a)) continue;
+        const bb::ActionSchema& action = domain.actions[a];
+        for (std::uint32_t e = 0; e < action.effects.size(); ++e) {
+          const bb::Literal& effect = action.effects[e];
+          if (effect.atom.predicate == needed.predicate && effect.positive == needed.positive &&
+              common::fresh_terms_could_match(plan, action.parameters, effect.atom.args,
+                                              needed.args))
+            out.push_back(Fix{kNew, {a, e}, true, kNewCost});
+        }
+      }
+    }
+    return out;
+  }
+
+  bool apply(bb::Plan& plan, const Flaw& flaw, const Fix& fix) const override {
+    const bb::StepId consumer = flaw.key[0];
+    const std::uint32_t precondition = flaw.key[1];
+    if (!unsupported(plan, consumer, precondition)) return false;
+    const std::uint32_t producer = fix.data[0];
+    const std::uint32_t effect = fix.data[1];
+    switch (fix.kind) {
+      case kPrior:
+        if (producer == bb::kBeginStep) {
+          if (effect == bb::kClosedWorldEffect)
+            return apply_closed_world(plan, consumer, precondition, fix.data[2], fix.data[3]);
+          return plan.add_range(bb::kBeginStep, effect, consumer, precondition).has_value();
+        }
+        if (!is_producer(plan, producer) || !plan.necessarily_before(producer, consumer))
+          return false;
+        return plan.add_range(producer, effect, consumer, precondition).has_value();
+      case kParallel:
+        if (!is_producer(plan, producer) || producer == consumer ||
+            !plan.possibly_before(producer, consumer) || !plan.add_order(producer, consumer))
+          return false;
+        return plan.add_range(producer, effect, consumer, precondition).has_value();
+      case kNew: {
+        if (!new_allowed(plan)) return false;
+        const std::optional<bb::StepId> step = plan.add_primitive_step(producer);
+        return step && plan.add_range(*step, effect, consumer, precondition).has_value();
+      }
+      default:
+        return false;
+    }
+  }
+
+  std::string describe(const bb::Plan& plan, const Flaw& flaw) const override {
+    const bb::StepId consumer = flaw.key[0];
+    const std::uint32_t precondition = flaw.key[1];
+    std::ostringstream out;
+    out << "unsupported precondition " << precondition;
+    if (consumer < plan.step_count()) {
+      const bb::PlanNamer names(plan);
+      if (precondition < plan.preconditions(consumer).size())
+        out << " " << names.literal(plan.preconditions(consumer)[precondition]);
+      out << " of " << names.labelled_step(consumer);
+    } else {
+      out << " of s" << consumer;
+    }
+    return out.str();
+  }
+
+ private:
+  bool new_allowed(const bb::Plan& plan) const { return new_in_htn_ || !plan.problem().has_htn; }
+
+  KnowledgeSourceInfo info_;
+  bool prune_unreachable_;
+  bool new_in_htn_;
+  ReachabilityCache reachability_;
+};
+
+}  // namespace
+
+KnowledgeSourceInfo reduce_info() {
+  using bb::EventKind;
+  return KnowledgeSourceInfo{
+      "reduce",
+      "1.0",
+      "Finds the preconditions of END and of unexecuted primitive steps that no protection "
+      "range supports (paper 3.2.1) and supports them by simple establishment: on a producer "
+      "necessarily before the consumer (prior: an earlier step's effect, a CWD fact, or for a "
+      "negative precondition the closed world at BEGIN), on one possibly before it, which is "
+      "then ordered before it (parallel), or on a new step of any action with a matching "
+      "effect (new).",
+      "unsupported-precondition",
+      EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kRangeAdded |
+          EventKind::kRangeRemoved | EventKind::kStepStateChanged,
+      {knowledge_sources::bool_option(
+           "prune-unreachable", true,
+           "Leave out new steps of actions no instance of which is reachable from the initial "
+           "state when deletes are ignored (computed once per task by grounding)."),
+       knowledge_sources::bool_option(
+           "new-in-htn", false,
+           "Offer new steps also in problems with an initial task network, where a solution "
+           "should hold only the actions its decomposition yields.")},
+      {"prior", "parallel", "new"}};
+}
+
+knowledge_sources::KnowledgeSourceFactory reduce_factory() {
+  return [](const OptionValues& options) { return std::make_unique<Reduce>(options); };
+}
+
+}  // namespace ipem::plugins::reduce

@@ -1,0 +1,142 @@
+// `ipem validate` end to end: runs the built binary and checks exit codes,
+// stdout and stderr.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/solution/solution_test_support.h"
+
+namespace ipem::solution {
+namespace {
+
+using namespace testing;
+namespace fs = std::filesystem;
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string quoted(const std::string& arg) {
+  std::string q = "'";
+  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+fs::path temp_path(const std::string& suffix) {
+  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return fs::path(::testing::TempDir()) / ("ipem_validate_" + tag + suffix);
+}
+
+CommandRun ipem(const std::vector<std::string>& args) {
+  const fs::path out = temp_path(".out");
+  const fs::path err = temp_path(".err");
+  std::string command = quoted(IPEM_BINARY);
+  for (const std::string& a : args) command += " " + quoted(a);
+  command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
+  const int status = std::system(command.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+const std::string kBlocks = domain_file("blocks/domain.pddl");
+const std::string kSussman = domain_file("blocks/sussman.pddl");
+
+TEST(ValidateCommand, ValidPlanExitsZero) {
+  const CommandRun r = ipem({"validate", kBlocks, kSussman, plan_file("blocks/sussman.plan")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "valid\n");
+  EXPECT_EQ(r.err, "");
+  const CommandRun htn =
+      ipem({"validate", domain_file("transport/domain.hddl"),
+            domain_file("transport/two-packages.hddl"), plan_file("transport/two-packages.plan")});
+  EXPECT_EQ(htn.exit_code, 0) << htn.err;
+  EXPECT_EQ(htn.out, "valid\n");
+}
+
+TEST(ValidateCommand, InvalidPlanExitsOneWithTheViolation) {
+  const CommandRun r =
+      ipem({"validate", kBlocks, kSussman, plan_file("blocks/sussman-clobbered.plan")});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out,
+            "plan is not valid: step 2 (move c a t3): precondition (clear c) does not hold\n");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(ValidateCommand, MalformedPlanExitsTwoNamingThePosition) {
+  const std::string plan = plan_file("errors/unknown_object.plan");
+  const CommandRun r = ipem({"validate", kBlocks, kSussman, plan});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, plan + ":2:11: error: unknown object 'z'\n");
+  const CommandRun missing = ipem({"validate", kBlocks, kSussman, "/nonexistent.plan"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err, "/nonexistent.plan: error: cannot read file: No such file or directory\n");
+}
+
+TEST(ValidateCommand, VerbosePrintsTheStateChanges) {
+  const CommandRun r =
+      ipem({"validate", "--verbose", kBlocks, kSussman, plan_file("blocks/sussman.plan")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out,
+            "initial state: 6 facts\n"
+            "step 1 (move c a t3)\n  - (on c a)\n  - (clear t3)\n  + (on c t3)\n  + (clear a)\n"
+            "step 2 (move b t2 c)\n  - (on b t2)\n  - (clear c)\n  + (on b c)\n  + (clear t2)\n"
+            "step 3 (move a t1 b)\n  - (on a t1)\n  - (clear b)\n  + (on a b)\n  + (clear t1)\n"
+            "valid\n");
+}
+
+TEST(ValidateCommand, DomainMismatchNeedsTheOption) {
+  std::string problem = slurp(kSussman);
+  problem.replace(problem.find("(:domain blocks)"), 16, "(:domain blocks-2)");
+  const fs::path renamed = temp_path(".pddl");
+  std::ofstream(renamed) << problem;
+  const std::string plan = plan_file("blocks/sussman.plan");
+  const CommandRun strict = ipem({"validate", kBlocks, renamed.string(), plan});
+  EXPECT_EQ(strict.exit_code, 2);
+  EXPECT_NE(strict.err.find(": error: "), std::string::npos) << strict.err;
+  EXPECT_NE(strict.err.find("blocks-2"), std::string::npos) << strict.err;
+  const CommandRun lenient =
+      ipem({"validate", "--allow-domain-mismatch", kBlocks, renamed.string(), plan});
+  EXPECT_EQ(lenient.exit_code, 0) << lenient.err;
+  EXPECT_EQ(lenient.out, "valid\n");
+  EXPECT_NE(lenient.err.find(": warning: "), std::string::npos) << lenient.err;
+}
+
+TEST(ValidateCommand, UsageErrors) {
+  const CommandRun few = ipem({"validate", kBlocks, kSussman});
+  EXPECT_EQ(few.exit_code, 2);
+  EXPECT_EQ(few.out, "");
+  EXPECT_NE(few.err.find("ipem: validate: expected DOMAIN, PROBLEM and PLAN, found 2 file "
+                         "arguments\nUsage: ipem validate DOMAIN PROBLEM PLAN"),
+            std::string::npos)
+      << few.err;
+  const CommandRun option = ipem({"validate", "--fast", kBlocks, kSussman, "p.plan"});
+  EXPECT_EQ(option.exit_code, 2);
+  EXPECT_NE(option.err.find("unknown option '--fast'"), std::string::npos) << option.err;
+}
+
+TEST(ValidateCommand, IsListedWithItsHelp) {
+  const CommandRun list = ipem({"--help"});
+  EXPECT_NE(list.out.find("  validate "), std::string::npos) << list.out;
+  const CommandRun help = ipem({"validate", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--allow-domain-mismatch"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--verbose"), std::string::npos) << help.out;
+}
+
+}  // namespace
+}  // namespace ipem::solution
