@@ -1,52 +1,20 @@
 // Runs the built `ipem` binary and checks exit codes, stdout and stderr.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
+
+#include "tests/support/run_ipem.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using Result = ipem::test_support::CommandRun;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quoted(const std::string& arg) {
-  std::string q = "'";
-  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-Result ipem(const std::vector<std::string>& args) {
-  const fs::path dir = fs::path(::testing::TempDir());
-  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  const fs::path out = dir / ("ipem_" + tag + ".out");
-  const fs::path err = dir / ("ipem_" + tag + ".err");
-  std::string command = quoted(IPEM_BINARY);
-  for (const std::string& a : args) command += " " + quoted(a);
-  command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
-  const int status = std::system(command.c_str());
-  Result run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
-  return run;
-}
+Result ipem(const std::vector<std::string>& args) { return ipem::test_support::run_ipem(args); }
 
 std::string example(const std::string& relative) {
   return (fs::path(IPEM_SOURCE_DIR) / "examples" / "domains" / relative).string();

@@ -1,14 +1,12 @@
 // `ipem plugins` through the built binary: listing, errors, exit codes.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
+
+#include "tests/support/run_ipem.h"
 
 #include "tests/knowledge_sources/test_support.h"
 
@@ -19,45 +17,17 @@ namespace fs = std::filesystem;
 using testing::plugin_file;
 using testing::plugin_folder;
 
-struct CommandRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string quote(const std::string& text) { return "'" + text + "'"; }
+using test_support::CommandRun;
 
 // Runs `ipem plugins ARGS` with IPEM_PLUGIN_PATH set to `plugin_path`.
-CommandRun run_plugins(const std::string& args, const std::string& plugin_path = "") {
-  // ctest runs tests in parallel: every run gets files of its own.
-  static int runs = 0;
-  const std::string stem =
-      "ipem_plugins_" + std::to_string(::getpid()) + "_" + std::to_string(++runs);
-  const fs::path dir = ::testing::TempDir();
-  const fs::path out = dir / (stem + "_out.txt");
-  const fs::path err = dir / (stem + "_err.txt");
-  const std::string command = "IPEM_PLUGIN_PATH=" + quote(plugin_path) + " " + quote(IPEM_BINARY) +
-                              " plugins " + args + " >" + quote(out.string()) + " 2>" +
-                              quote(err.string());
-  const int raw = std::system(command.c_str());
-  CommandRun run;
-  run.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  run.out = slurp(out);
-  run.err = slurp(err);
-  fs::remove(out);
-  fs::remove(err);
-  return run;
+CommandRun run_plugins(const std::vector<std::string>& args, const std::string& plugin_path = "") {
+  std::vector<std::string> command{"plugins"};
+  command.insert(command.end(), args.begin(), args.end());
+  return test_support::run_ipem(command, {{"IPEM_PLUGIN_PATH", plugin_path}});
 }
 
-std::string folder_arg(const char* name) {
-  return "--plugins " + quote(plugin_folder(name).string());
+std::vector<std::string> folder_args(const char* name) {
+  return {"--plugins", plugin_folder(name).string()};
 }
 
 std::string absolute_file(const std::string& folder, const std::string& stem) {
@@ -65,8 +35,8 @@ std::string absolute_file(const std::string& folder, const std::string& stem) {
 }
 
 TEST(PluginsCommand, ListsTheGoodPluginFromItsMetadata) {
-  const CommandRun run = run_plugins(folder_arg("good"));
-  EXPECT_EQ(run.status, 0) << run.err;
+  const CommandRun run = run_plugins(folder_args("good"));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
   EXPECT_EQ(run.err, "");
   const std::string expected_ks =
       "\ncount-unexecuted 1.0 (knowledge source)\n"
@@ -106,8 +76,9 @@ TEST(PluginsCommand, ListsTheGoodPluginFromItsMetadata) {
 }
 
 TEST(PluginsCommand, RefusedFilesGoToStderrWithStatusTwo) {
-  const CommandRun run = run_plugins(folder_arg("bad") + " " + folder_arg("good"));
-  EXPECT_EQ(run.status, 2);
+  const CommandRun run = run_plugins(
+      {"--plugins", plugin_folder("bad").string(), "--plugins", plugin_folder("good").string()});
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.out.find("count-unexecuted 1.0 (knowledge source)"), std::string::npos);
   EXPECT_NE(run.out.find(", 7 refused\n"), std::string::npos) << run.out;
   for (const std::string& line :
@@ -129,8 +100,8 @@ TEST(PluginsCommand, RefusedFilesGoToStderrWithStatusTwo) {
 
 TEST(PluginsCommand, IpemPluginPathComesBeforePluginsOption) {
   const CommandRun run =
-      run_plugins(folder_arg("duplicate_b"), plugin_folder("duplicate_a").string());
-  EXPECT_EQ(run.status, 2);
+      run_plugins(folder_args("duplicate_b"), plugin_folder("duplicate_a").string());
+  EXPECT_EQ(run.exit_code, 2);
   EXPECT_NE(run.out.find("oldest-first 1.0 (strategy)"), std::string::npos) << run.out;
   EXPECT_EQ(run.out.find("newest-first"), std::string::npos) << run.out;
   EXPECT_EQ(run.err, absolute_file("duplicate_b", "duplicate_second") +
@@ -142,20 +113,20 @@ TEST(PluginsCommand, IpemPluginPathComesBeforePluginsOption) {
 }
 
 TEST(PluginsCommand, MissingFolderAndBadUsage) {
-  const CommandRun missing = run_plugins("--plugins=" + quote(plugin_folder("nowhere").string()));
-  EXPECT_EQ(missing.status, 2);
+  const CommandRun missing = run_plugins({"--plugins=" + plugin_folder("nowhere").string()});
+  EXPECT_EQ(missing.exit_code, 2);
   EXPECT_EQ(missing.err, plugin_folder("nowhere").string() + ": no such file or directory\n");
   EXPECT_NE(missing.out.find(plugin_folder("nowhere").string() + " (absent)"), std::string::npos);
 
-  const CommandRun no_dir = run_plugins("--plugins");
-  EXPECT_EQ(no_dir.status, 2);
+  const CommandRun no_dir = run_plugins({"--plugins"});
+  EXPECT_EQ(no_dir.exit_code, 2);
   EXPECT_NE(no_dir.err.find("--plugins needs a DIR"), std::string::npos) << no_dir.err;
-  const CommandRun unknown = run_plugins("--frobnicate");
-  EXPECT_EQ(unknown.status, 2);
+  const CommandRun unknown = run_plugins({"--frobnicate"});
+  EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_NE(unknown.err.find("unknown option '--frobnicate'"), std::string::npos) << unknown.err;
 
-  const CommandRun help = run_plugins("--help");
-  EXPECT_EQ(help.status, 0);
+  const CommandRun help = run_plugins({"--help"});
+  EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("Usage: ipem plugins [--plugins DIR]..."), std::string::npos);
 }
 

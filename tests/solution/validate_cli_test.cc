@@ -1,14 +1,13 @@
 // `ipem validate` end to end: runs the built binary and checks exit codes,
 // stdout and stderr.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/run_ipem.h"
 
 #include "tests/solution/solution_test_support.h"
 
@@ -16,41 +15,10 @@ namespace ipem::solution {
 namespace {
 
 using namespace testing;
-namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using test_support::CommandRun;
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string quoted(const std::string& arg) {
-  std::string q = "'";
-  for (char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-fs::path temp_path(const std::string& suffix) {
-  const std::string tag = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  return fs::path(::testing::TempDir()) / ("ipem_validate_" + tag + suffix);
-}
-
-CommandRun ipem(const std::vector<std::string>& args) {
-  const fs::path out = temp_path(".out");
-  const fs::path err = temp_path(".err");
-  std::string command = quoted(IPEM_BINARY);
-  for (const std::string& a : args) command += " " + quoted(a);
-  command += " >" + quoted(out.string()) + " 2>" + quoted(err.string());
-  const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+CommandRun ipem(const std::vector<std::string>& args) { return test_support::run_ipem(args); }
 
 const std::string kBlocks = domain_file("blocks/domain.pddl");
 const std::string kSussman = domain_file("blocks/sussman.pddl");
@@ -100,9 +68,10 @@ TEST(ValidateCommand, VerbosePrintsTheStateChanges) {
 }
 
 TEST(ValidateCommand, DomainMismatchNeedsTheOption) {
-  std::string problem = slurp(kSussman);
+  std::string problem = test_support::read_whole_file(kSussman);
   problem.replace(problem.find("(:domain blocks)"), 16, "(:domain blocks-2)");
-  const fs::path renamed = temp_path(".pddl");
+  const std::filesystem::path renamed =
+      std::filesystem::path(::testing::TempDir()) / "ipem_validate_renamed_domain.pddl";
   std::ofstream(renamed) << problem;
   const std::string plan = plan_file("blocks/sussman.plan");
   const CommandRun strict = ipem({"validate", kBlocks, renamed.string(), plan});
