@@ -103,7 +103,7 @@ void check_domain_name(const Source& source, const Domain& domain, const Node& s
   if (problem.domain_name == domain.name) return;
   std::string message = "problem is for domain " + quote(problem.domain_name) +
                         ", but the domain is " + quote(domain.name);
-  // IPC 2020 HTN files often name a placeholder domain (transport-po says
+  // IPC 2020 HTN files often name a stand-in domain (transport-po says
   // `domain_htn`), so the error tells how to read such a pair anyway.
   if (!options.allow_domain_mismatch)
     source.fail(name, message + " (--allow-domain-mismatch reads it anyway)");

@@ -14,12 +14,6 @@ namespace {
 using namespace blocks;
 using Messages = std::vector<std::string>;
 
-std::vector<EventKind> kinds_since(const Plan& plan, std::size_t mark) {
-  std::vector<EventKind> kinds;
-  for (std::size_t i = mark; i < plan.events().size(); ++i) kinds.push_back(plan.events()[i].kind);
-  return kinds;
-}
-
 // The fixture's blocks task plus probe(?x - block ?y - location), whose
 // preconditions are all negative: not on(?x, ?y), not clear(?x), not
 // holding(?x), not handempty(). CWD: f0 on(a, t), f1 on(b, t), f2 on(c, a),

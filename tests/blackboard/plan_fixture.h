@@ -28,6 +28,13 @@ inline constexpr CompoundTaskId kMove = 0;
 inline constexpr MethodId kMoveMethod = 0, kStayMethod = 1;
 }  // namespace blocks
 
+// The kinds of the events a plan recorded after `mark`, in order.
+inline std::vector<EventKind> kinds_since(const Plan& plan, std::size_t mark) {
+  std::vector<EventKind> kinds;
+  for (std::size_t i = mark; i < plan.events().size(); ++i) kinds.push_back(plan.events()[i].kind);
+  return kinds;
+}
+
 inline Literal literal(PredicateId predicate, std::vector<Term> args, bool positive = true) {
   return Literal{Atom{predicate, std::move(args)}, positive};
 }

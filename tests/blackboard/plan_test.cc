@@ -12,12 +12,6 @@ namespace {
 
 using namespace blocks;
 
-std::vector<EventKind> kinds_since(const Plan& plan, std::size_t mark) {
-  std::vector<EventKind> kinds;
-  for (std::size_t i = mark; i < plan.events().size(); ++i) kinds.push_back(plan.events()[i].kind);
-  return kinds;
-}
-
 class PlanTest : public ::testing::Test {
  protected:
   PlanningTask task_ = make_blocks_task();
