@@ -42,6 +42,7 @@ struct Command {
 
 // The commands, one factory each (check_command.cc, ...).
 Command check_command();
+Command plan_command();
 Command plugins_command();
 Command validate_command();
 

@@ -4,12 +4,22 @@
 
 namespace ipem::knowledge_sources {
 
+AgendaEntry::~AgendaEntry() = default;
 Strategy::~Strategy() = default;
 
-void Strategy::order_fixes(const blackboard::Plan& /*plan*/, const Flaw& /*flaw*/,
+bool Strategy::ready(const blackboard::Plan& /*plan*/, const AgendaEntry& /*task*/) const {
+  return true;
+}
+
+void Strategy::order_fixes(const blackboard::Plan& /*plan*/, const AgendaEntry& /*task*/,
                            std::vector<Fix>& fixes) const {
   std::stable_sort(fixes.begin(), fixes.end(),
                    [](const Fix& a, const Fix& b) { return a.cost < b.cost; });
+}
+
+double Strategy::evaluate(const blackboard::Plan& plan,
+                          std::span<const AgendaEntry* const> agenda) const {
+  return static_cast<double>(plan.live_steps().size() - 2 + agenda.size());
 }
 
 }  // namespace ipem::knowledge_sources

@@ -1,14 +1,20 @@
 #pragma once
-// The strategy interface of plugin API v1: the scheduler's conflict
-// resolution (paper section 3.4), i.e. which flaw of the agenda to fix next
-// and in which order to try its fixes. It is deliberately minimal; the
-// scheduler issue will extend it and bump kPluginApiVersion.
+// The strategy interface of plugin API v2: the scheduler's conflict
+// resolution (paper section 3.4). A strategy chooses the search regime
+// (depth-first with chronological backtracking, or best-first over partial
+// plans), which task of the agenda to work on next, the order in which to
+// try its fixes, and, for best-first, how promising a partial plan is. The
+// scheduler owns the control loop, the budgets and the decision list; a
+// strategy only ranks (after EUROPA's flaw manager / decision point split).
 
 #include <boost/config.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,7 +26,7 @@
 namespace ipem::knowledge_sources {
 
 struct StrategyInfo {
-  std::string name;  // unique among strategies, e.g. "ipem" or "lcfr"
+  std::string name;  // unique among strategies, e.g. "ipem" or "best-first"
   std::string version;
   std::string description;  // one paragraph
   std::vector<OptionSpec> options;
@@ -28,28 +34,97 @@ struct StrategyInfo {
   friend bool operator==(const StrategyInfo&, const StrategyInfo&) = default;
 };
 
-// What the scheduler knows of one agenda task when ranking it: the flaw, the
-// class of the knowledge source that found it and how many fixes it has.
-struct AgendaEntry {
-  const Flaw& flaw;
-  std::string_view flaw_class;
-  std::size_t fix_count = 0;
+// One task of the agenda as a strategy sees it: a flaw, the class of the
+// knowledge source that found it, and its fixes. The scheduler builds the
+// fixes only when a strategy first asks for them (fixes() or fix_count()),
+// so a strategy that ranks by class alone never pays for them.
+class BOOST_SYMBOL_VISIBLE AgendaEntry {
+ public:
+  virtual ~AgendaEntry();
+  virtual const Flaw& flaw() const = 0;
+  virtual std::string_view flaw_class() const = 0;
+  virtual std::span<const Fix> fixes() const = 0;
+  std::size_t fix_count() const { return fixes().size(); }
 };
+
+// An AgendaEntry with everything given up front: for tests, the conformance
+// kit, and strategies that rank hypothetical tasks.
+class BOOST_SYMBOL_VISIBLE FixedAgendaEntry final : public AgendaEntry {
+ public:
+  FixedAgendaEntry(Flaw flaw, std::string flaw_class, std::vector<Fix> fixes)
+      : flaw_(flaw), flaw_class_(std::move(flaw_class)), fixes_(std::move(fixes)) {}
+  const Flaw& flaw() const override { return flaw_; }
+  std::string_view flaw_class() const override { return flaw_class_; }
+  std::span<const Fix> fixes() const override { return fixes_; }
+
+ private:
+  Flaw flaw_;
+  std::string flaw_class_;
+  std::vector<Fix> fixes_;
+};
+
+enum class SearchRegime : std::uint8_t {
+  // One partial plan, refined in place; on a dead end the scheduler undoes
+  // to the newest decision with an untried fix (chronological
+  // backtracking, the paper's regime). With a step bound it is iterative
+  // deepening: when the space under the bound is exhausted and the bound
+  // cut something off, the search restarts with a larger bound.
+  kDepthFirst,
+  // Every fix of the chosen task makes a child partial plan, evaluated at
+  // once; the open plan with the lowest evaluation is refined next (ties:
+  // the newest first). Complete when evaluations grow with plan size.
+  kBestFirst,
+};
+
+struct SearchSettings {
+  SearchRegime regime = SearchRegime::kBestFirst;
+  // Depth-first only: the bound on the plan's size (live steps other than
+  // BEGIN and END) for the first iteration, and how much it grows after an
+  // iteration that the bound cut short. 0 = unbounded.
+  std::size_t initial_step_bound = 0;
+  std::size_t step_bound_increment = 0;
+  // Knowledge source options the strategy relies on, "source.option=value"
+  // (e.g. "linearize.codesignation=possible"); the user's own settings
+  // given to the host override them.
+  std::vector<std::string> knowledge_source_settings;
+};
+
+// The value of an unpromising plan: best-first drops it without refining it.
+inline constexpr double kDeadEnd = std::numeric_limits<double>::infinity();
 
 class BOOST_SYMBOL_VISIBLE Strategy {
  public:
   virtual ~Strategy();
 
-  // A strict weak ordering over agenda entries: true when a's flaw should be
-  // fixed before b's. Must be deterministic; break ties on the flaw itself
-  // (Flaw's operator<=>) so that no two distinct flaws are equivalent.
+  // Read once, when the scheduler starts.
+  virtual SearchSettings search_settings() const = 0;
+
+  // Whether the task may be worked on now. A task that is not ready is held
+  // (e.g. a precondition that a compound step may still come to produce
+  // once expanded, or a fix that would bind an unsensed Ivar) while any
+  // ready task remains; when none is ready the scheduler takes the best
+  // held one. Default: always ready.
+  virtual bool ready(const blackboard::Plan& plan, const AgendaEntry& task) const;
+
+  // A strict weak ordering over agenda tasks: true when a should be worked
+  // on before b. Must be deterministic and break ties on the flaw itself
+  // (Flaw's operator<=>), so that no two distinct tasks are equivalent; it
+  // must accept tasks of flaw classes it does not know.
   virtual bool prefer(const blackboard::Plan& plan, const AgendaEntry& a,
                       const AgendaEntry& b) const = 0;
 
-  // Puts the fixes of `flaw` in the order to try them. The default sorts by
-  // cost, keeping the knowledge source's order among equal costs.
-  virtual void order_fixes(const blackboard::Plan& plan, const Flaw& flaw,
+  // Puts the fixes of `task` in the order to try them (depth-first) or to
+  // number the children (best-first). Default: by cost, keeping the
+  // knowledge source's order among equal costs.
+  virtual void order_fixes(const blackboard::Plan& plan, const AgendaEntry& task,
                            std::vector<Fix>& fixes) const;
+
+  // Best-first only: the estimated cost of the cheapest solution through
+  // this partial plan, lower first; kDeadEnd (or any infinity) drops it.
+  // `agenda` holds every flaw of the plan. Default: the number of live
+  // steps plus the number of flaws.
+  virtual double evaluate(const blackboard::Plan& plan,
+                          std::span<const AgendaEntry* const> agenda) const;
 };
 
 using StrategyFactory = std::function<std::unique_ptr<Strategy>(const OptionValues& options)>;

@@ -12,7 +12,9 @@ add_library(ipem_solution STATIC
   network_matcher.cc
   hierarchy_check.cc
   validator.cc
+  grounding_search.cc
   grounding.cc
+  linearization.cc
   extract.cc
 )
 target_link_libraries(ipem_solution PUBLIC ipem_pddl ipem_blackboard)

@@ -2,8 +2,9 @@
 
 #include <unordered_map>
 
-#include "blackboard/plan_graph.h"
 #include "blackboard/solution/grounding.h"
+#include "blackboard/solution/linearization.h"
+#include "blackboard/solution/synthetic_actions.h"
 
 namespace ipem::solution {
 
@@ -25,15 +26,18 @@ class Extractor {
       if (plan_.kind(step) == bb::StepKind::kCompound)
         throw ExtractionError("step " + step_label(plan_, step) +
                               " is a compound task that was never expanded");
-    for (bb::StepId step : bb::topological_order(plan_))
-      if (plan_.kind(step) == bb::StepKind::kPrimitive) primitives_.push_back(step);
     const bool hierarchical = plan_.problem().has_htn;
     if (hierarchical)
       for (bb::StepId root : plan_.network_steps()) collect_tree(root);
+    primitives_ = execution_order(plan_);
 
+    // Synthetic steps are grounded too, though never printed: their
+    // arguments are the method parameters, and a grounding that fits the
+    // whole plan keeps every class deterministic.
     std::vector<bb::VarId> nodes;
-    for (bb::StepId step : primitives_)
-      nodes.insert(nodes.end(), plan_.args(step).begin(), plan_.args(step).end());
+    for (bb::StepId step : plan_.live_steps())
+      if (plan_.kind(step) == bb::StepKind::kPrimitive)
+        nodes.insert(nodes.end(), plan_.args(step).begin(), plan_.args(step).end());
     for (bb::StepId step : compounds_)
       nodes.insert(nodes.end(), plan_.args(step).begin(), plan_.args(step).end());
     nodes.insert(nodes.end(), plan_.network_variables().begin(), plan_.network_variables().end());
@@ -56,7 +60,8 @@ class Extractor {
       d.task = plan_.schema(step);
       d.args = ground(step);
       d.method = *plan_.expansion_method(step);
-      for (bb::StepId child : plan_.children(step)) d.children.push_back(id_of_.at(child));
+      for (bb::StepId child : plan_.children(step))
+        if (!synthetic(child)) d.children.push_back(id_of_.at(child));
       solution.decompositions.push_back(std::move(d));
     }
     return solution;
@@ -70,6 +75,7 @@ class Extractor {
       const bb::StepId step = stack.back();
       stack.pop_back();
       if (plan_.kind(step) == bb::StepKind::kPrimitive) {
+        if (synthetic(step)) continue;
         if (!plan_.alive(step))
           throw ExtractionError("step " + step_label(plan_, step) +
                                 " of the decomposition is no longer in the plan");
@@ -84,6 +90,14 @@ class Extractor {
     }
   }
 
+  // Plan::expand lists only a method's subtasks as children, and expand
+  // adds the method-precondition step beside them; a child that is
+  // synthetic all the same is left out rather than given an id.
+  bool synthetic(bb::StepId step) const {
+    return plan_.kind(step) == bb::StepKind::kPrimitive &&
+           is_synthetic_action(plan_.domain(), plan_.schema(step));
+  }
+
   std::vector<bb::ObjectId> ground(bb::StepId step) const {
     std::vector<bb::ObjectId> objects;
     for (bb::VarId arg : plan_.args(step))
@@ -92,7 +106,7 @@ class Extractor {
   }
 
   const bb::Plan& plan_;
-  std::vector<bb::StepId> primitives_;  // in execution order
+  std::vector<bb::StepId> primitives_;  // in execution order, synthetic ones left out
   std::vector<bb::StepId> compounds_;   // depth-first from the roots
   std::unordered_map<bb::VarId, bb::ObjectId> values_;
   std::unordered_map<bb::StepId, TaskId> id_of_;

@@ -1,8 +1,9 @@
 #pragma once
 // Turning a finished partial plan into a ground SolutionPlan: the live
-// primitive steps in the plan's deterministic linearization, every argument
-// an object, and for HTN problems the decomposition recorded by
-// Plan::expand, numbered as the IPC 2020 format expects (steps 0..n-1 in
+// primitive steps in a deterministic linearization (linearization.h), the
+// planner's synthetic steps left out (synthetic_actions.h), every argument
+// an object (grounding.h), and for HTN problems the decomposition recorded
+// by Plan::expand, numbered as the IPC 2020 format expects (steps 0..n-1 in
 // execution order, then the decomposed tasks depth-first from the roots).
 
 #include <stdexcept>
@@ -14,7 +15,7 @@ namespace ipem::solution {
 
 // Why a plan could not be extracted: a compound step left unexpanded, a
 // decomposition that lost a step, or no grounding that keeps every
-// separation.
+// separation and keeps every closed-world range's atom out of the world.
 class ExtractionError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

@@ -2,10 +2,10 @@
 // Choosing one object per codesignation class. Codesignation checks its
 // classes only pairwise (x != y with both limited to one object passes), so
 // a separation-respecting choice may not exist even when the store accepted
-// every constraint; this is the complete search for one: each connected
-// group of separated unbound classes is a small graph colouring problem,
-// solved by backtracking with the most constrained class first and forward
-// checking.
+// every constraint; and a closed-world range (Plan::add_closed_world_range)
+// needs its atom absent from the world, which its separations alone do not
+// ensure. This is the complete search for a choice that keeps both
+// (grounding_search.h).
 
 #include <span>
 #include <unordered_map>
@@ -14,12 +14,14 @@
 
 namespace ipem::solution {
 
-// Objects for the classes of `nodes` and of every class a live constraint of
-// the plan touches, keyed by class representative (Codesignation::find).
-// Bound classes keep their constant; the others get values from
-// Codesignation::domain, smallest first where there is a choice, so the
-// answer is deterministic. Throws ExtractionError naming the classes when
-// no choice keeps every separation.
+// Objects for the classes of `nodes`, of every class a live constraint of
+// the plan touches and of every argument of a live closed-world range's
+// atom, keyed by class representative (Codesignation::find). Bound classes
+// keep their constant; the others get values from Codesignation::domain
+// such that every separation holds and no closed-world range's atom is a
+// live CWD fact, smallest first where there is a choice, so the answer is
+// deterministic. Throws ExtractionError naming the classes (and the ranges)
+// when no choice keeps them all.
 std::unordered_map<blackboard::VarId, blackboard::ObjectId> ground_classes(
     const blackboard::Plan& plan, std::span<const blackboard::VarId> nodes);
 

@@ -2,7 +2,16 @@
 # (prepare_hierarchical_task). Static and position-independent, so each
 # plugin module carries its own copy.
 add_library(ipem_plugins_common STATIC
+  flaw_classes.cc
   literal_match.cc
   method_preconditions.cc
+  grounding.cc
+  per_task_cache.cc
+  relaxed_costs.cc
+  relaxed_estimate.cc
+  relaxed_plan.cc
+  task_costs.cc
+  task_effects.cc
+  heuristics.cc
 )
 target_link_libraries(ipem_plugins_common PUBLIC ipem_blackboard)

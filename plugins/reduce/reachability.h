@@ -5,24 +5,17 @@
 // is relaxed-reachable can never be applied, so adding a step of it (reduce
 // new) only opens a dead branch.
 //
-// Computed by grounding, not on the lifted level: a fixpoint over the
-// reached ground atoms in which each action's positive precondition literals
-// are joined against the atoms reached so far (the Datalog exploration of
-// Fast Downward's translator, evaluated naively round by round), typed
-// parameters ranging over the objects of their types, equalities checked,
-// negative preconditions ignored as the relaxation allows. The lifted
-// predicate-level test would be cheaper but prunes almost nothing.
+// Computed by grounding (plugins/common/grounding.h), not on the lifted
+// level: the lifted predicate-level test would be cheaper but prunes almost
+// nothing.
 
-#include <cstdint>
-#include <memory>
-#include <mutex>
-#include <string>
-#include <unordered_map>
-#include <unordered_set>
+#include <cstddef>
 #include <vector>
 
 #include "blackboard/plan.h"
 #include "blackboard/schema.h"
+#include "plugins/common/grounding.h"
+#include "plugins/common/per_task_cache.h"
 
 namespace ipem::plugins::reduce {
 
@@ -31,34 +24,20 @@ class RelaxedReachability {
   explicit RelaxedReachability(const blackboard::PlanningTask& task);
 
   bool reachable(blackboard::ActionId action) const {
-    return action < reachable_.size() && reachable_[action];
+    return action < exploration_.reachable.size() && exploration_.reachable[action];
   }
   // Whether a ground atom holds in some relaxed-reachable state.
-  bool reached(const blackboard::GroundAtom& atom) const { return reached_.contains(atom); }
-  std::size_t reached_count() const { return reached_.size(); }
+  bool reached(const blackboard::GroundAtom& atom) const {
+    return exploration_.atoms.contains(atom);
+  }
+  std::size_t reached_count() const { return exploration_.atoms.size(); }
 
  private:
-  std::vector<bool> reachable_;
-  std::unordered_set<blackboard::GroundAtom, blackboard::GroundAtomHash> reached_;
+  common::RelaxedExploration exploration_;
 };
 
 // RelaxedReachability per PlanningTask, computed lazily, once per task, by
-// whichever thread asks first (the others wait for it). Keyed by the task's
-// address; an entry also remembers a fingerprint of the task so that a new
-// task at a freed task's address is not answered from the old one.
-class ReachabilityCache {
- public:
-  std::shared_ptr<const RelaxedReachability> get(const blackboard::PlanningTask& task) const;
-
- private:
-  struct Entry {
-    std::string fingerprint;
-    std::once_flag once;
-    std::shared_ptr<const RelaxedReachability> value;
-  };
-
-  mutable std::mutex mutex_;
-  mutable std::unordered_map<const blackboard::PlanningTask*, std::shared_ptr<Entry>> entries_;
-};
+// whichever thread asks first (the others wait for it).
+using ReachabilityCache = common::PerTaskCache<RelaxedReachability>;
 
 }  // namespace ipem::plugins::reduce

@@ -1,2 +1,13 @@
 ipem_add_test(cli_tests SOURCES cli_test.cc LIBS)
 add_dependencies(cli_tests ipem)  # the tests run the built `ipem`
+
+# `ipem plan` end to end: the real binary with the build's plugins, and the
+# test plugins that fail on purpose.
+ipem_add_test(plan_cli_tests SOURCES plan_cli_test.cc plan_cli_errors_test.cc LIBS)
+target_compile_definitions(plan_cli_tests PRIVATE
+  IPEM_THROWING_PLUGIN="$<TARGET_FILE:ipem_plugin_test_throwing>"
+  IPEM_SIZE_LIMIT_PLUGIN="$<TARGET_FILE:ipem_plugin_test_size_limit>")
+add_dependencies(plan_cli_tests ipem
+  ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand
+  ipem_plugin_ipem_strategy ipem_plugin_best_first
+  ipem_plugin_test_throwing ipem_plugin_test_size_limit)

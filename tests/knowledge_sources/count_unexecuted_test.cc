@@ -114,10 +114,11 @@ TEST_F(CountUnexecutedTest, StrategyPrefersFewestFixesThenClassThenFlaw) {
   const auto fewest = registry_.create_strategy(0);
   const auto most = registry_.create_strategy(0, std::vector<std::string>{"order=most"});
   const Flaw f2{0, {2}}, f3{0, {3}}, g2{1, {2}};
-  const AgendaEntry one_fix{f3, "unexecuted-step", 1};
-  const AgendaEntry two_fixes{f2, "unexecuted-step", 2};
-  const AgendaEntry same_count_lower_flaw{f2, "unexecuted-step", 1};
-  const AgendaEntry same_count_other_class{g2, "a-class", 1};
+  const Fix any_fix;
+  const FixedAgendaEntry one_fix{f3, "unexecuted-step", {any_fix}};
+  const FixedAgendaEntry two_fixes{f2, "unexecuted-step", {any_fix, any_fix}};
+  const FixedAgendaEntry same_count_lower_flaw{f2, "unexecuted-step", {any_fix}};
+  const FixedAgendaEntry same_count_other_class{g2, "a-class", {any_fix}};
 
   EXPECT_TRUE(fewest->prefer(plan(), one_fix, two_fixes));
   EXPECT_FALSE(fewest->prefer(plan(), two_fixes, one_fix));
@@ -128,7 +129,7 @@ TEST_F(CountUnexecutedTest, StrategyPrefersFewestFixesThenClassThenFlaw) {
 
   std::vector<Fix> fixes = {
       {0, {}, true, 3.0}, {1, {}, true, 1.0}, {2, {}, true, 3.0}, {3, {}, true, 1.0}};
-  fewest->order_fixes(plan(), f2, fixes);
+  fewest->order_fixes(plan(), two_fixes, fixes);
   std::vector<std::uint32_t> kinds;
   for (const Fix& fix : fixes) kinds.push_back(fix.kind);
   EXPECT_EQ(kinds, (std::vector<std::uint32_t>{1, 3, 0, 2}));  // by cost, stable

@@ -112,7 +112,7 @@ TEST(PluginLoader, EveryRefusalHasItsReason) {
       {"registers_nothing.so",
        "ERROR plugin 'ipem-test-empty' registered no knowledge source and no strategy"},
       {"wrong_version.so",
-       "ERROR built for plugin API version 99, but this ipem implements version 1"},
+       "ERROR built for plugin API version 99, but this ipem implements version 2"},
   };
   EXPECT_EQ(summary(results), expected);
   EXPECT_TRUE(registry.plugins().empty());
@@ -121,7 +121,7 @@ TEST(PluginLoader, EveryRefusalHasItsReason) {
   const auto& error = std::get<LoadError>(results[6]);
   EXPECT_EQ(error.message(), absolute_file("bad", "wrong_version").string() +
                                  ": built for plugin API version 99, but this ipem implements "
-                                 "version 1");
+                                 "version 2");
 }
 
 TEST(PluginLoader, BadFilesDoNotStopTheOthers) {

@@ -83,7 +83,7 @@ TEST(PluginsCommand, RefusedFilesGoToStderrWithStatusTwo) {
   EXPECT_NE(run.out.find(", 7 refused\n"), std::string::npos) << run.out;
   for (const std::string& line :
        {absolute_file("bad", "wrong_version") +
-            ": built for plugin API version 99, but this ipem implements version 1\n",
+            ": built for plugin API version 99, but this ipem implements version 2\n",
         absolute_file("bad", "no_entry") +
             ": does not export the entry point 'ipem_plugin_info' (see IPEM_PLUGIN in "
             "knowledge_sources/plugin_api.h)\n",

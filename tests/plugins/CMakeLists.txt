@@ -3,12 +3,14 @@ ipem_add_test(plugins_tests
     reduce_test.cc
     closed_world_test.cc
     reachability_test.cc
+    heuristics_test.cc
     linearize_test.cc
     expand_test.cc
     solve_test.cc
+    extract_test.cc
     modules_test.cc
   LIBS
     ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
-    ipem_knowledge_sources ipem_pddl)
+    ipem_knowledge_sources ipem_pddl ipem_solution)
 # modules_test.cc loads the three real modules.
 add_dependencies(plugins_tests ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand)

@@ -6,6 +6,8 @@ ipem_add_test(solution_tests
     validator_test.cc
     hierarchy_validator_test.cc
     grounding_test.cc
+    grounding_search_test.cc
+    closed_world_extraction_test.cc
     extract_test.cc
     benchmarks_test.cc
     validate_cli_test.cc

@@ -102,5 +102,30 @@ TEST_F(GroundingTest, RefusesWhenNoGroundingKeepsTheSeparations) {
   EXPECT_NE(value(values, x), value(values, y));
 }
 
+// Variables that nothing binds, such as method parameters made with
+// Plan::add_variable, take the smallest object of their type; a separation
+// between two of them is kept even when neither is asked for.
+TEST(Grounding, UnboundVariablesTakeTheSmallestObjectOfTheirDomain) {
+  const bb::PlanningTask task = two_packages();
+  bb::Plan plan(task);
+  PlanBuilder build(plan);
+  const bb::TypeSpec& location =
+      task.domain.actions[build.index(task.domain.actions, "drive")].parameters[1].type;
+  const bb::VarId lone = plan.add_variable(location);
+  const bb::VarId from = plan.add_variable(location);
+  const bb::VarId to = plan.add_variable(location);
+  ASSERT_TRUE(plan.separate(from, to));
+  const std::vector<bb::VarId> nodes = {lone};
+  const auto values = ground_classes(plan, nodes);
+  EXPECT_EQ(values.at(lone), build.object("depot"));
+  EXPECT_EQ(values.at(from), build.object("depot"));
+  EXPECT_EQ(values.at(to), build.object("market"));
+  for (bb::VarId v : {lone, from, to}) {
+    const std::vector<bb::ObjectId> domain = plan.bindings().domain(v);
+    EXPECT_NE(std::find(domain.begin(), domain.end(), values.at(v)), domain.end());
+  }
+  EXPECT_EQ(ground_classes(plan, nodes), values);
+}
+
 }  // namespace
 }  // namespace ipem::solution

@@ -8,6 +8,7 @@ ipem_add_plugin(test_good
   SOURCES good_plugin.cc count_unexecuted.cc fewest_fixes.cc
   OUTPUT_DIRECTORY "${root}/good")
 ipem_add_plugin(test_throwing SOURCES throwing_plugin.cc OUTPUT_DIRECTORY "${root}/throwing")
+ipem_add_plugin(test_size_limit SOURCES size_limit_plugin.cc OUTPUT_DIRECTORY "${root}/size_limit")
 ipem_add_plugin(test_clash
   SOURCES clash_plugin.cc count_unexecuted.cc
   OUTPUT_DIRECTORY "${root}/clash")

@@ -1,5 +1,6 @@
 #include "fewest_fixes.h"
 
+#include <string_view>
 #include <tuple>
 
 namespace ipem::knowledge_sources::test_plugins {
@@ -10,11 +11,14 @@ class FewestFixes final : public Strategy {
   explicit FewestFixes(const OptionValues& options)
       : most_first_(options.get_string("order") == "most") {}
 
+  SearchSettings search_settings() const override { return {SearchRegime::kDepthFirst, 0, 0, {}}; }
+
   bool prefer(const blackboard::Plan& /*plan*/, const AgendaEntry& a,
               const AgendaEntry& b) const override {
-    if (a.fix_count != b.fix_count)
-      return most_first_ ? a.fix_count > b.fix_count : a.fix_count < b.fix_count;
-    return std::tie(a.flaw_class, a.flaw) < std::tie(b.flaw_class, b.flaw);
+    if (a.fix_count() != b.fix_count())
+      return most_first_ ? a.fix_count() > b.fix_count() : a.fix_count() < b.fix_count();
+    const std::string_view a_class = a.flaw_class(), b_class = b.flaw_class();
+    return std::tie(a_class, a.flaw()) < std::tie(b_class, b.flaw());
   }
 
  private:

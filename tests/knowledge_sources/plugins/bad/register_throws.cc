@@ -11,9 +11,10 @@ namespace ks = ipem::knowledge_sources;
 
 class KeyOrder final : public ks::Strategy {
  public:
+  ks::SearchSettings search_settings() const override { return {}; }
   bool prefer(const ipem::blackboard::Plan& /*plan*/, const ks::AgendaEntry& a,
               const ks::AgendaEntry& b) const override {
-    return a.flaw < b.flaw;
+    return a.flaw() < b.flaw();
   }
 };
 

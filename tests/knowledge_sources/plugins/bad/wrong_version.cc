@@ -15,6 +15,5 @@ void register_never_called(ipem::knowledge_sources::Registrar& /*registrar*/) {
 }  // namespace
 
 extern "C" BOOST_SYMBOL_EXPORT ipem::knowledge_sources::PluginInfo ipem_plugin_info() {
-  return {ipem::knowledge_sources::kPluginApiVersion + 98, "ipem-test-wrong-version", "1.0",
-          &register_never_called};
+  return {99, "ipem-test-wrong-version", "1.0", &register_never_called};
 }

@@ -1,0 +1,162 @@
+#include "apps/planner.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <map>
+#include <utility>
+#include <variant>
+
+#include "blackboard/solution/extract.h"
+#include "blackboard/solution/validator.h"
+#include "plugins/common/method_preconditions.h"
+
+namespace ipem::apps {
+
+namespace ks = ipem::knowledge_sources;
+
+namespace {
+
+struct SourceSetting {
+  std::string source;
+  std::string option;  // "name=value"
+};
+
+// "linearize.codesignation=possible" -> {"linearize", "codesignation=possible"}.
+SourceSetting split_source_setting(const std::string& setting) {
+  const std::size_t equals = setting.find('=');
+  const std::size_t dot = setting.find('.');
+  if (dot == std::string::npos || dot == 0 || (equals != std::string::npos && dot > equals))
+    throw SetupError("knowledge source setting '" + setting +
+                     "' is not of the form SOURCE.OPTION=VALUE");
+  return {setting.substr(0, dot), setting.substr(dot + 1)};
+}
+
+std::string option_name(const std::string& option) { return option.substr(0, option.find('=')); }
+
+std::string names_of(const ks::Registry& registry, bool strategies) {
+  std::string out;
+  if (strategies) {
+    for (const ks::StrategyEntry& entry : registry.strategies())
+      out += (out.empty() ? "" : ", ") + entry.info.name;
+  } else {
+    for (const ks::KnowledgeSourceEntry& entry : registry.knowledge_sources())
+      out += (out.empty() ? "" : ", ") + entry.info.name;
+  }
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace
+
+Planner::Planner(blackboard::PlanningTask& task, const PlannerConfig& config) : task_(&task) {
+  if (config.threads < 1) throw SetupError("--threads must be at least 1");
+  ks::PluginLoader loader(registry_);
+  std::string refused;
+  for (const ks::LoadResult& result : loader.load(ks::plugin_search_path(config.plugin_dirs)))
+    if (const auto* error = std::get_if<ks::LoadError>(&result))
+      refused += (refused.empty() ? "" : "\n") + error->message();
+  if (!refused.empty()) throw SetupError("a plugin was refused:\n" + refused);
+
+  const std::optional<std::uint32_t> strategy_index = registry_.find_strategy(config.strategy);
+  if (!strategy_index)
+    throw SetupError("unknown strategy '" + config.strategy +
+                     "' (found: " + names_of(registry_, true) + ")");
+  const ks::StrategyEntry& strategy_entry = registry_.strategies()[*strategy_index];
+  std::shared_ptr<ks::Strategy> strategy;
+  try {
+    strategy = registry_.create_strategy(*strategy_index, config.strategy_settings);
+  } catch (const std::exception& e) {
+    throw SetupError(e.what());
+  }
+  strategy_name_ = strategy_entry.info.name;
+  ks::SearchSettings settings;
+  try {
+    settings = strategy->search_settings();
+  } catch (const std::exception& e) {
+    throw SetupError(registry_.describe(strategy_entry) + ", search_settings: " + e.what());
+  }
+
+  plugins::common::prepare_hierarchical_task(task);
+  std::vector<ks::GuardedKnowledgeSource> sources =
+      configure_sources(config, settings.knowledge_source_settings);
+  try {
+    plan_ = std::make_unique<blackboard::Plan>(task);
+  } catch (const std::invalid_argument& e) {
+    throw SetupError(std::string("the problem cannot be planned for: ") + e.what());
+  }
+
+  scheduler::SchedulerOptions options;
+  options.threads = config.threads;
+  options.on_plugin_failure = config.on_plugin_failure;
+  options.accept_solution = [this](const blackboard::Plan& plan, std::string& reason) {
+    try {
+      solution::SolutionPlan extracted = solution::extract_solution(plan);
+      const solution::Verdict verdict = solution::validate(*task_, extracted);
+      if (!verdict.valid) {
+        reason = last_rejection_ = verdict.str();
+        return false;
+      }
+      solution_ = std::move(extracted);
+      return true;
+    } catch (const solution::ExtractionError& e) {
+      reason = last_rejection_ = e.what();
+      return false;
+    }
+  };
+  scheduler_ = std::make_unique<scheduler::Scheduler>(
+      *plan_, std::move(sources),
+      scheduler::StrategyHandle{strategy, strategy_entry.info.name,
+                                registry_.plugin_of(strategy_entry).name},
+      std::move(options));
+}
+
+std::vector<ks::GuardedKnowledgeSource> Planner::configure_sources(
+    const PlannerConfig& config, const std::vector<std::string>& required_settings) {
+  // Per source, option name -> "name=value"; the user's settings replace the
+  // strategy's (OptionValues refuses an option given twice).
+  std::map<std::string, std::map<std::string, std::string>> settings;
+  for (const std::string& setting : required_settings) {
+    SourceSetting s = split_source_setting(setting);
+    settings[s.source][option_name(s.option)] = s.option;
+  }
+  for (const std::string& setting : config.source_settings) {
+    SourceSetting s = split_source_setting(setting);
+    if (!registry_.find_knowledge_source(s.source))
+      throw SetupError("--ks-option '" + setting + "': unknown knowledge source '" + s.source +
+                       "' (found: " + names_of(registry_, false) + ")");
+    settings[s.source][option_name(s.option)] = s.option;
+  }
+
+  std::vector<std::uint32_t> chosen;
+  if (config.knowledge_sources.empty()) {
+    for (std::uint32_t i = 0; i < registry_.knowledge_sources().size(); ++i) chosen.push_back(i);
+  } else {
+    for (const std::string& name : config.knowledge_sources) {
+      const auto index = registry_.find_knowledge_source(name);
+      if (!index)
+        throw SetupError("unknown knowledge source '" + name +
+                         "' (found: " + names_of(registry_, false) + ")");
+      if (std::find(chosen.begin(), chosen.end(), *index) == chosen.end()) chosen.push_back(*index);
+    }
+  }
+  if (chosen.empty()) throw SetupError("no knowledge source was found on the plugin search path");
+
+  std::vector<ks::GuardedKnowledgeSource> sources;
+  for (std::uint32_t index : chosen) {
+    const ks::KnowledgeSourceEntry& entry = registry_.knowledge_sources()[index];
+    std::vector<std::string> own;
+    if (auto it = settings.find(entry.info.name); it != settings.end())
+      for (const auto& [name, option] : it->second) own.push_back(option);
+    try {
+      sources.push_back(ks::make_guarded_knowledge_source(registry_, index, own));
+    } catch (const std::exception& e) {
+      throw SetupError(e.what());
+    }
+    if (auto logger = spdlog::get("ipem"))
+      logger->debug("knowledge source {} with {}", entry.info.name,
+                    own.empty() ? std::string("its defaults") : own.front());
+  }
+  return sources;
+}
+
+}  // namespace ipem::apps

@@ -1,0 +1,250 @@
+#include "plugins/best_first/best_first.h"
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "plugins/common/flaw_classes.h"
+#include "plugins/common/heuristics.h"
+#include "plugins/common/literal_match.h"
+#include "plugins/common/method_preconditions.h"
+#include "plugins/common/relaxed_plan.h"
+
+namespace ipem::plugins::best_first {
+
+namespace bb = ipem::blackboard;
+namespace ks = ipem::knowledge_sources;
+
+namespace {
+
+enum class FlawSelection { kLcfr, kZlifo };
+// How open conditions are priced: each on its own (h_add), or all together
+// by one relaxed plan that counts a shared subgoal once.
+enum class OpenConditionHeuristic { kAdd, kRelaxedPlan };
+
+// Tie-break order of the built-in classes after the fix count.
+int class_order(std::string_view flaw_class) {
+  if (flaw_class == common::kUnresolvedConflict) return 0;
+  if (flaw_class == common::kUnsupportedPrecondition) return 1;
+  if (flaw_class == common::kUnexpandedAction) return 2;
+  return 3;
+}
+
+class BestFirst final : public ks::Strategy {
+ public:
+  explicit BestFirst(const ks::OptionValues& options)
+      : selection_(options.get_string("flaw-selection") == "zlifo" ? FlawSelection::kZlifo
+                                                                   : FlawSelection::kLcfr),
+        heuristic_(options.get_string("heuristic") == "relaxed-plan"
+                       ? OpenConditionHeuristic::kRelaxedPlan
+                       : OpenConditionHeuristic::kAdd),
+        weight_(options.get_double("weight")),
+        htn_weight_(options.get_double("htn-weight")),
+        reuse_(options.get_bool("reuse")),
+        postpone_possible_conflicts_(options.get_bool("postpone-possible-conflicts")),
+        hold_below_any_compound_(options.get_string("hold-open-conditions") == "below-compound"),
+        earliest_expansion_(options.get_string("expansion-order") == "earliest") {}
+
+  ks::SearchSettings search_settings() const override {
+    return {ks::SearchRegime::kBestFirst, 0, 0, {"linearize.codesignation=possible"}};
+  }
+
+  bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
+    const std::string_view flaw_class = task.flaw_class();
+    if (flaw_class == common::kUnsupportedPrecondition)
+      return !common::awaits_expansion(plan, task.flaw(), hold_below_any_compound_);
+    if (flaw_class == common::kUnresolvedConflict && postpone_possible_conflicts_)
+      return !common::conflict_is_possible_only(plan, task.flaw());
+    return true;
+  }
+
+  bool prefer(const bb::Plan& plan, const ks::AgendaEntry& a,
+              const ks::AgendaEntry& b) const override {
+    const std::size_t a_fixes = a.fix_count(), b_fixes = b.fix_count();
+    // Dead ends and forced flaws first under both selections.
+    const int a_forced = a_fixes == 0 ? 0 : a_fixes == 1 ? 1 : 2;
+    const int b_forced = b_fixes == 0 ? 0 : b_fixes == 1 ? 1 : 2;
+    if (a_forced != b_forced) return a_forced < b_forced;
+    const int a_class = class_order(a.flaw_class()), b_class = class_order(b.flaw_class());
+    // Expansions in the order of the network: a compound step with fewer
+    // compounds necessarily before it first. Preconditions of earlier
+    // methods become checkable before later methods are chosen blindly,
+    // which for totally ordered networks is what progression search gains.
+    if (earliest_expansion_ && a_class == b_class && a.flaw_class() == common::kUnexpandedAction) {
+      const std::size_t a_before = compounds_before(plan, a.flaw().key[0]);
+      const std::size_t b_before = compounds_before(plan, b.flaw().key[0]);
+      if (a_before != b_before) return a_before < b_before;
+    }
+    if (selection_ == FlawSelection::kLcfr) {
+      if (a_fixes != b_fixes) return a_fixes < b_fixes;
+    }
+    if (a_class != b_class) return a_class < b_class;
+    if (a.flaw_class() != b.flaw_class()) return a.flaw_class() < b.flaw_class();
+    // The newest first: flaws anchored at later steps, then later keys.
+    return b.flaw() < a.flaw();
+  }
+
+  double evaluate(const bb::Plan& plan,
+                  std::span<const ks::AgendaEntry* const> agenda) const override {
+    const common::TaskHeuristics& heuristics = tables(plan.task());
+    const bb::Domain& domain = plan.domain();
+    const bool hierarchical = plan.problem().has_htn;
+    double g = 0;
+    for (bb::StepId s = 2; s < plan.step_count(); ++s) {
+      if (plan.expanded(s))
+        g += 1;
+      else if (plan.alive(s) && plan.kind(s) == bb::StepKind::kPrimitive &&
+               !common::is_synthetic_action(domain, plan.schema(s)))
+        g += 1;
+    }
+    const bool relaxed_plan = heuristic_ == OpenConditionHeuristic::kRelaxedPlan && !hierarchical;
+    relaxed_plan_goals_.clear();
+    double h = 0;
+    for (const ks::AgendaEntry* task : agenda) {
+      const std::string_view flaw_class = task->flaw_class();
+      if (flaw_class == common::kUnsupportedPrecondition) {
+        const bb::StepId consumer = common::precondition_consumer(task->flaw());
+        const std::uint32_t index = task->flaw().key[1];
+        if (consumer >= plan.step_count() || index >= plan.preconditions(consumer).size()) {
+          h += 1;
+          continue;
+        }
+        const bb::PlanLiteral& literal = plan.preconditions(consumer)[index];
+        if (relaxed_plan && literal.positive) {
+          // The atom the relaxed plan will start from; its own h_add tells
+          // dead ends and conditions already true in init, as below.
+          const std::optional<common::ReachedAtom> atom =
+              heuristics.relaxed.cheapest_atom(plan, literal);
+          if (!atom) return ks::kDeadEnd;
+          if (heuristics.relaxed.cost(*atom) > 0 && !(reuse_ && reusable(plan, consumer, literal)))
+            relaxed_plan_goals_.push_back(*atom);
+          continue;
+        }
+        // Negative literals lie outside the relaxation: each adds its own
+        // delete cost under either heuristic.
+        const double cost = heuristics.relaxed.estimate(plan, literal);
+        if (std::isinf(cost)) return ks::kDeadEnd;
+        if (hierarchical)
+          h += 1;
+        else if (cost > 0 && !(reuse_ && reusable(plan, consumer, literal)))
+          h += cost;
+      } else if (flaw_class == common::kUnexpandedAction) {
+        const bb::StepId step = task->flaw().key[0];
+        if (step >= plan.step_count()) continue;
+        const double cost = heuristics.decomposition.min_primitive_steps(plan.schema(step));
+        if (std::isinf(cost)) return ks::kDeadEnd;
+        h += cost;
+      } else if (flaw_class != common::kUnresolvedConflict) {
+        h += 1;
+      }
+    }
+    if (!relaxed_plan_goals_.empty())
+      h +=
+          common::relaxed_plan_cost(heuristics.relaxed, relaxed_plan_goals_, relaxed_plan_scratch_);
+    return g + (hierarchical ? htn_weight_ : weight_) * h;
+  }
+
+ private:
+  static std::size_t compounds_before(const bb::Plan& plan, bb::StepId step) {
+    std::size_t count = 0;
+    for (bb::StepId s = 2; s < plan.step_count(); ++s)
+      if (s != step && plan.alive(s) && plan.kind(s) == bb::StepKind::kCompound &&
+          plan.necessarily_before(s, step))
+        ++count;
+    return count;
+  }
+
+  // Whether a live step possibly before `consumer` has an effect that could
+  // be made to supply `literal` (reduce prior or parallel would find it).
+  static bool reusable(const bb::Plan& plan, bb::StepId consumer, const bb::PlanLiteral& literal) {
+    for (bb::StepId s = 2; s < plan.step_count(); ++s) {
+      if (s == consumer || !plan.alive(s) || plan.kind(s) != bb::StepKind::kPrimitive ||
+          !plan.possibly_before(s, consumer))
+        continue;
+      for (const bb::PlanLiteral& effect : plan.effects(s))
+        if (effect.predicate == literal.predicate && effect.positive == literal.positive &&
+            common::possibly_codesignate_all(plan.bindings(), effect.args, literal.args))
+          return true;
+    }
+    return false;
+  }
+
+  // The tables of the task being planned, looked up once per task since the
+  // shared cache takes a lock. The scheduler calls a strategy from its
+  // control loop's thread only.
+  const common::TaskHeuristics& tables(const bb::PlanningTask& task) const {
+    if (!heuristics_ || current_task_ != &task) {
+      heuristics_ = common::shared_heuristics(task);
+      current_task_ = &task;
+    }
+    return *heuristics_;
+  }
+
+  FlawSelection selection_;
+  OpenConditionHeuristic heuristic_;
+  double weight_;
+  double htn_weight_;
+  bool reuse_;
+  bool postpone_possible_conflicts_;
+  bool hold_below_any_compound_;
+  bool earliest_expansion_;
+  mutable std::shared_ptr<const common::TaskHeuristics> heuristics_;
+  mutable const bb::PlanningTask* current_task_ = nullptr;
+  // evaluate's working memory, kept across calls (same thread, see tables).
+  mutable std::vector<common::ReachedAtom> relaxed_plan_goals_;
+  mutable common::RelaxedPlanScratch relaxed_plan_scratch_;
+};
+
+}  // namespace
+
+ks::StrategyInfo best_first_info() {
+  return ks::StrategyInfo{
+      "best-first",
+      "1.0",
+      "The default strategy: best-first search over partial plans on f = g + weight * h, g the "
+      "plan's primitive steps and expansions, h the size of one relaxed plan for its open "
+      "conditions (or their h_add: option heuristic) with reuse of existing steps and the least "
+      "decomposition cost of its unexpanded steps; plans with an unreachable open condition are "
+      "dropped. Flaws by least cost flaw repair (or ZLIFO); conflicts that may never become real "
+      "and open conditions "
+      "that an unexpanded step may still supply are held back. Complete.",
+      {ks::enum_option("flaw-selection", {"lcfr", "zlifo"}, "lcfr",
+                       "lcfr: the flaw with the fewest fixes first; zlifo: dead ends and forced "
+                       "flaws, then conflicts, then the newest open condition."),
+       ks::enum_option("heuristic", {"add", "relaxed-plan"}, "relaxed-plan",
+                       "Pricing of open conditions: add sums their h_add one by one (VHPOP's "
+                       "ADDR); relaxed-plan counts the distinct actions of one relaxed plan for "
+                       "all of them (RePOP, FF), so shared subgoals count once. HTN problems "
+                       "count each open condition 1 under both."),
+       ks::double_option("weight", 1.0,
+                         "Weight of the estimate h against the plan's size g; 1 is A*, larger "
+                         "values find plans faster and longer.",
+                         0.0, 100.0),
+       ks::double_option("htn-weight", 5.0,
+                         "The weight for problems with an initial task network, whose estimate "
+                         "(decomposition costs) is far below the true remaining work.",
+                         0.0, 100.0),
+       ks::bool_option("reuse", true,
+                       "Count an open condition as free when an existing step could supply it "
+                       "(VHPOP's ADDR)."),
+       ks::bool_option("postpone-possible-conflicts", true,
+                       "Hold conflicts whose clobbering only possibly codesignates until "
+                       "nothing else is left."),
+       ks::enum_option("hold-open-conditions", {"below-compound", "below-producer"},
+                       "below-compound",
+                       "HTN: hold an open condition while any unexpanded compound step may come "
+                       "before its consumer, or only while one whose decompositions can produce "
+                       "the literal may."),
+       ks::enum_option("expansion-order", {"earliest", "fewest-fixes"}, "earliest",
+                       "HTN: among compound steps that are not forced, expand first the one with "
+                       "the fewest compound steps necessarily before it, or follow the flaw "
+                       "selection alone.")}};
+}
+
+ks::StrategyFactory best_first_factory() {
+  return [](const ks::OptionValues& options) { return std::make_unique<BestFirst>(options); };
+}
+
+}  // namespace ipem::plugins::best_first

@@ -1,0 +1,47 @@
+#include "plugins/common/flaw_classes.h"
+
+#include <algorithm>
+
+#include "plugins/common/literal_match.h"
+#include "plugins/common/task_effects.h"
+
+namespace ipem::plugins::common {
+
+namespace bb = ipem::blackboard;
+
+std::optional<std::size_t> paper_class_rank(std::string_view flaw_class) {
+  const auto it = std::find(kPaperClassOrder.begin(), kPaperClassOrder.end(), flaw_class);
+  if (it == kPaperClassOrder.end()) return std::nullopt;
+  return static_cast<std::size_t>(it - kPaperClassOrder.begin());
+}
+
+bool awaits_expansion(const bb::Plan& plan, const knowledge_sources::Flaw& flaw,
+                      bool any_compound) {
+  const bb::StepId consumer = precondition_consumer(flaw);
+  if (consumer >= plan.step_count() || flaw.key[1] >= plan.preconditions(consumer).size())
+    return false;
+  const bb::PlanLiteral& literal = plan.preconditions(consumer)[flaw.key[1]];
+  std::shared_ptr<const TaskEffects> effects;  // looked up only for a plan with compounds
+  for (bb::StepId s = 0; s < plan.step_count(); ++s) {
+    if (!plan.alive(s) || plan.kind(s) != bb::StepKind::kCompound ||
+        !plan.possibly_before(s, consumer))
+      continue;
+    if (any_compound) return true;
+    if (!effects) effects = shared_task_effects(plan.task());
+    if (effects->may_produce(plan.schema(s), literal.predicate, literal.positive)) return true;
+  }
+  return false;
+}
+
+bool conflict_is_possible_only(const bb::Plan& plan, const knowledge_sources::Flaw& flaw) {
+  const bb::StepId clobberer = flaw.key[0];
+  const std::uint32_t effect = flaw.key[1];
+  const bb::RangeId range = flaw.key[2];
+  if (clobberer >= plan.step_count() || effect >= plan.effects(clobberer).size() ||
+      !plan.range_alive(range))
+    return false;
+  return !necessarily_codesignate_all(plan.bindings(), plan.effects(clobberer)[effect].args,
+                                      plan.consumed_literal(range).args);
+}
+
+}  // namespace ipem::plugins::common

@@ -1,0 +1,64 @@
+#pragma once
+// The flaw classes of the paper (section 3) by the names the knowledge
+// sources of this project declare in KnowledgeSourceInfo::flaw_class, and
+// what strategies may read from the flaws of the built-in ones. A strategy
+// must still accept classes it does not know: third parties add more.
+
+#include <array>
+#include <optional>
+#include <string_view>
+
+#include "blackboard/plan.h"
+#include "knowledge_sources/knowledge_source.h"
+
+namespace ipem::plugins::common {
+
+inline constexpr std::string_view kUnsupportedRange = "unsupported-range";
+inline constexpr std::string_view kUnextendedRange = "unextended-range";
+inline constexpr std::string_view kTimedOutAction = "timed-out-action";
+inline constexpr std::string_view kUnresolvedConflict = "unresolved-conflict";
+inline constexpr std::string_view kUnsupportedPrecondition = "unsupported-precondition";
+inline constexpr std::string_view kUnexpandedAction = "unexpanded-action";
+inline constexpr std::string_view kUnexecutedAction = "unexecuted-action";
+inline constexpr std::string_view kRedundantAction = "redundant-action";
+
+// The order of paper section 3.4 in which the ipem strategy fixes classes;
+// redundant actions, which the paper lists apart, come last.
+inline constexpr std::array<std::string_view, 8> kPaperClassOrder = {
+    kUnsupportedRange,        kUnextendedRange,  kTimedOutAction,   kUnresolvedConflict,
+    kUnsupportedPrecondition, kUnexpandedAction, kUnexecutedAction, kRedundantAction};
+
+// The position of `flaw_class` in kPaperClassOrder; nullopt for a class the
+// paper does not have.
+std::optional<std::size_t> paper_class_rank(std::string_view flaw_class);
+
+// reduce's flaw (plugins/reduce/reduce.h): key {consumer, precondition}.
+inline blackboard::StepId precondition_consumer(const knowledge_sources::Flaw& flaw) {
+  return flaw.key[0];
+}
+// linearize's flaw (plugins/linearize/linearize.h): key {clobberer, effect,
+// range}.
+inline blackboard::StepId conflict_clobberer(const knowledge_sources::Flaw& flaw) {
+  return flaw.key[0];
+}
+
+// An unsupported precondition (reduce's flaw) that a live compound step
+// possibly before its consumer may still come to produce once expanded
+// (its task's decompositions contain an action with an effect of the
+// literal's predicate and sign, task_effects.h): its fixes are not all known
+// yet, so strategies hold it while other work remains. In an HTN plan
+// expansion is the only source of new steps, so a precondition no such
+// compound can produce has every fix it will ever have.
+// With `any_compound`, every live compound step possibly before the
+// consumer counts, whatever it may produce: holding more flaws longer
+// commits to fewer early links, which measured better on IPC 2020
+// transport and rover, worse on blocksworld (docs/performance.md).
+bool awaits_expansion(const blackboard::Plan& plan, const knowledge_sources::Flaw& flaw,
+                      bool any_compound = true);
+
+// An unresolved conflict whose clobbering effect only possibly, not
+// necessarily, codesignates with the protected literal: it may never
+// become real, so strategies postpone it (VHPOP's delayed separation).
+bool conflict_is_possible_only(const blackboard::Plan& plan, const knowledge_sources::Flaw& flaw);
+
+}  // namespace ipem::plugins::common

@@ -1,0 +1,73 @@
+#include "plugins/ipem_strategy/ipem_strategy.h"
+
+#include <tuple>
+
+#include "plugins/common/flaw_classes.h"
+
+namespace ipem::plugins::ipem_strategy {
+
+namespace bb = ipem::blackboard;
+namespace ks = ipem::knowledge_sources;
+
+namespace {
+
+class IpemStrategy final : public ks::Strategy {
+ public:
+  explicit IpemStrategy(const ks::OptionValues& options)
+      : initial_bound_(static_cast<std::size_t>(options.get_int("initial-step-bound"))),
+        increment_(static_cast<std::size_t>(options.get_int("step-bound-increment"))) {}
+
+  ks::SearchSettings search_settings() const override {
+    return {ks::SearchRegime::kDepthFirst, initial_bound_, increment_, {}};
+  }
+
+  bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
+    return task.flaw_class() != common::kUnsupportedPrecondition ||
+           !common::awaits_expansion(plan, task.flaw());
+  }
+
+  bool prefer(const bb::Plan& /*plan*/, const ks::AgendaEntry& a,
+              const ks::AgendaEntry& b) const override {
+    const std::size_t a_rank = class_rank(a.flaw_class()), b_rank = class_rank(b.flaw_class());
+    if (a_rank != b_rank) return a_rank < b_rank;
+    if (a.flaw_class() != b.flaw_class()) return a.flaw_class() < b.flaw_class();  // unknown ones
+    const std::size_t a_fixes = a.fix_count(), b_fixes = b.fix_count();
+    if (a_fixes != b_fixes) return a_fixes < b_fixes;
+    return a.flaw() < b.flaw();
+  }
+
+ private:
+  static std::size_t class_rank(std::string_view flaw_class) {
+    return common::paper_class_rank(flaw_class).value_or(common::kPaperClassOrder.size());
+  }
+
+  std::size_t initial_bound_;
+  std::size_t increment_;
+};
+
+}  // namespace
+
+ks::StrategyInfo ipem_strategy_info() {
+  return ks::StrategyInfo{
+      "ipem",
+      "1.0",
+      "The paper's regime (section 3.4): flaw classes in the order unsupported range, "
+      "unextended range, timed-out action, unresolved conflict, unsupported precondition, "
+      "unexpanded action, unexecuted action; within a class the flaw with the fewest fixes "
+      "first; fixes cheapest first (reduce: prior, parallel, new); depth-first search with "
+      "chronological backtracking, made complete by iterative deepening on the plan's size.",
+      {ks::int_option("initial-step-bound", 4,
+                      "Steps (besides BEGIN and END) the first depth-first iteration may have; "
+                      "0 searches without a bound, which may not terminate.",
+                      0, 1'000'000),
+       ks::int_option("step-bound-increment", 2,
+                      "How much the step bound grows after an iteration it cut short; 0 stops "
+                      "after the first iteration.",
+                      0, 1'000'000)}};
+}
+
+ks::StrategyFactory ipem_strategy_factory() {
+  return [](const ks::OptionValues& options) { return std::make_unique<IpemStrategy>(options); };
+}
+
+}  // namespace ipem::plugins::ipem_strategy

@@ -1,0 +1,217 @@
+#pragma once
+// The scheduler of paper section 3.4: the control loop that, cycle after
+// cycle, finds the flaws of the partial plan (in parallel, FlawDetector),
+// builds the agenda, lets the strategy pick a task and applies one of its
+// fixes, recording each decision so that it can be taken back.
+//
+// One Plan is refined in place; every fix is undoable through the plan's
+// event log, so no partial plan is ever copied. The search is a tree of
+// decisions: a node is (parent, flaw, fix), and its plan is the root's plan
+// with the fixes on the path applied. Depth-first search keeps the current
+// path as the decision list and backtracks chronologically: undo to the
+// newest decision with an untried fix and try that fix. Best-first search
+// keeps the evaluated open nodes of the whole tree; moving to another node
+// undoes to the common ancestor and replays the fixes down to it (fixes are
+// deterministic, and the plan hands ids back on undo, so a replayed fix
+// rebuilds exactly the same plan). A node costs the few dozen bytes of its
+// (flaw, fix) pair, whatever the size of its plan.
+//
+// Decisions whose fix is not backtrackable (executing an action, excising
+// what the world took away) are commitments: depth-first search cannot
+// backtrack over them, and best-first search drops every alternative to
+// them.
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <queue>
+#include <string>
+#include <vector>
+
+#include "blackboard/plan.h"
+#include "knowledge_sources/guard.h"
+#include "knowledge_sources/strategy.h"
+#include "scheduler/agenda.h"
+#include "scheduler/budget.h"
+#include "scheduler/flaw_detector.h"
+
+namespace ipem::scheduler {
+
+enum class RunStatus : std::uint8_t {
+  kRunning,     // more cycles to go
+  kSolved,      // the plan has no flaw left and was accepted
+  kNoSolution,  // the search space is exhausted (or the search reached a commitment)
+  kTimeLimit,   // a budget ran out; run() may be called again with more
+  kStepLimit,
+  kMemoryLimit,
+  kStopped,  // a plugin failed and the policy is to stop (failure())
+};
+
+// "running", "solved", "no solution", "time limit", ...
+std::string_view to_string(RunStatus status);
+
+// What the scheduler did, for `ipem plan`'s report and the benchmarks.
+struct Statistics {
+  std::uint64_t cycles = 0;
+  std::uint64_t plans_created = 0;   // fixes applied to make a new partial plan
+  std::uint64_t plans_expanded = 0;  // partial plans whose task was worked on
+  std::uint64_t dead_ends = 0;       // plans with an unfixable task, or all fixes refused
+  std::uint64_t backtracks = 0;      // depth-first undos to an earlier decision
+  std::uint64_t pruned = 0;          // best-first children evaluated as dead ends
+  std::uint64_t fixes_not_applicable = 0;
+  std::uint64_t plugin_failures = 0;     // failures skipped under kSkipFix
+  std::uint64_t rejected_solutions = 0;  // flawless plans accept_solution refused
+  std::uint64_t replayed_fixes = 0;      // best-first fixes re-applied to switch plans
+  std::uint64_t open_peak = 0;           // best-first: the largest open list
+  std::uint64_t iterations = 1;          // depth-first: deepening iterations
+  std::uint64_t step_bound = 0;          // depth-first: the last bound (0: none)
+  std::map<std::string, std::uint64_t> fixed_by_class;  // fixes applied, by flaw class
+  std::chrono::duration<double> time{0};
+  std::uint64_t peak_memory_bytes = 0;
+};
+
+// One decision, as reported to SchedulerOptions::on_decision.
+struct DecisionRecord {
+  std::uint64_t cycle = 0;
+  std::string knowledge_source;
+  std::string flaw_class;
+  std::string flaw;      // the knowledge source's describe()
+  std::string fix_kind;  // the name in its info's fix_kinds
+  bool backtrackable = true;
+};
+
+// The strategy with the names that reports use; its calls are guarded: an
+// exception from it stops the run with a PluginFailure.
+struct StrategyHandle {
+  std::shared_ptr<const knowledge_sources::Strategy> strategy;
+  std::string name;
+  std::string plugin;
+};
+
+struct SchedulerOptions {
+  int threads = 2;  // detection arena size
+  std::size_t detection_block_size = 32;
+  knowledge_sources::OnPluginFailure on_plugin_failure = knowledge_sources::OnPluginFailure::kStop;
+  // Asked about a plan without flaws (e.g. extract and validate it); false,
+  // with the reason in the string, makes that plan a dead end. Unset:
+  // every flawless plan is a solution.
+  std::function<bool(const blackboard::Plan&, std::string& reason)> accept_solution;
+  // Called for every fix applied to make a new plan (costly: it describes
+  // the flaw); unset by default.
+  std::function<void(const DecisionRecord&)> on_decision;
+};
+
+class Scheduler {
+ public:
+  // `plan` must outlive the scheduler; its present state is the root of the
+  // search. Throws std::invalid_argument for no source, a null strategy or
+  // a bad option.
+  Scheduler(blackboard::Plan& plan, std::vector<knowledge_sources::GuardedKnowledgeSource> sources,
+            StrategyHandle strategy, SchedulerOptions options = {});
+  Scheduler(const Scheduler&) = delete;
+  Scheduler& operator=(const Scheduler&) = delete;
+
+  // One cycle: expand one partial plan (best-first) or take one decision or
+  // backtrack (depth-first). Returns the status after it; a no-op once the
+  // status is final (solved, no solution, stopped).
+  RunStatus step();
+  // Cycles until the status is not kRunning or `budget` runs out.
+  RunStatus run(const Budget& budget);
+
+  RunStatus status() const { return status_; }
+  // Why the status is what it is, in a sentence (e.g. which budget ran out).
+  const std::string& status_message() const { return status_message_; }
+  const std::optional<knowledge_sources::PluginFailure>& failure() const { return failure_; }
+  const Statistics& statistics() const { return statistics_; }
+  const knowledge_sources::SearchSettings& search_settings() const { return settings_; }
+  // After kSolved, the solution; otherwise the plan of the current node.
+  const blackboard::Plan& plan() const { return *plan_; }
+
+ private:
+  static constexpr std::uint32_t kNoNode = 0xffffffffu;
+
+  struct Node {
+    std::uint32_t parent = kNoNode;
+    std::uint32_t depth = 0;
+    std::uint32_t source = 0;  // position in sources_ of the fix's knowledge source
+    knowledge_sources::Flaw flaw;
+    knowledge_sources::Fix fix;
+    std::size_t mark = 0;  // plan.mark() once applied; valid on the current path
+  };
+
+  struct Decision {  // one entry of the depth-first decision list
+    std::uint32_t source = 0;
+    knowledge_sources::Flaw flaw;
+    std::vector<knowledge_sources::Fix> fixes;
+    std::size_t next = 0;    // the fix to try next
+    std::size_t mark = 0;    // plan.mark() before any of its fixes
+    bool committed = false;  // the applied fix was not backtrackable
+  };
+
+  struct OpenEntry {
+    double value = 0;
+    std::uint32_t node = 0;
+  };
+  struct OpenOrder {  // priority_queue is a max-heap: "a after b"
+    bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+      if (a.value != b.value) return a.value > b.value;
+      return a.node < b.node;  // ties: the newest node first
+    }
+  };
+
+  RunStatus depth_first_cycle();
+  RunStatus best_first_cycle();
+  RunStatus backtrack();
+
+  std::unique_ptr<Agenda> detect();
+  // The task to work on, or null after a failure that stops the run.
+  const AgendaTask* choose(const Agenda& agenda);
+  // The task's fixes in the strategy's order; nullopt when the run stops.
+  std::optional<std::vector<knowledge_sources::Fix>> ordered_fixes(const AgendaTask& task);
+  // Applies one fix through its guard; true when the plan changed.
+  bool apply(std::uint32_t source, const knowledge_sources::Flaw& flaw,
+             const knowledge_sources::Fix& fix);
+  bool accept(std::string& reason);
+  void switch_to(std::uint32_t node);
+  std::size_t plan_size() const;
+  std::uint32_t position_of(const AgendaTask& task) const;
+  // Counts a fix applied to make a new plan and tells on_decision.
+  void report(std::uint32_t source, const knowledge_sources::Flaw& flaw,
+              const knowledge_sources::Fix& fix);
+
+  // Applies the policy to a failure; true when the run goes on.
+  bool handle(knowledge_sources::PluginFailure failure);
+  RunStatus strategy_failed(std::string_view call, std::string what);
+  RunStatus finish(RunStatus status, std::string message);
+  std::string exhausted_message() const;
+
+  blackboard::Plan* plan_;
+  std::vector<knowledge_sources::GuardedKnowledgeSource> sources_;
+  std::vector<const knowledge_sources::GuardedKnowledgeSource*> sources_by_index_;
+  std::vector<const knowledge_sources::GuardedKnowledgeSource*> source_list_;
+  StrategyHandle strategy_;
+  knowledge_sources::SearchSettings settings_;
+  SchedulerOptions options_;
+  FlawDetector detector_;
+
+  RunStatus status_ = RunStatus::kRunning;
+  std::string status_message_;
+  std::optional<knowledge_sources::PluginFailure> failure_;
+  Statistics statistics_;
+
+  // Depth-first.
+  std::vector<Decision> decisions_;
+  std::size_t root_mark_ = 0;
+  std::size_t step_bound_ = 0;
+  bool bound_cut_ = false;
+
+  // Best-first.
+  std::vector<Node> nodes_;
+  std::uint32_t current_ = 0;
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open_;
+};
+
+}  // namespace ipem::scheduler
