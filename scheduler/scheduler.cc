@@ -363,6 +363,7 @@ RunStatus Scheduler::best_first_cycle() {
   if (open_.empty())
     return finish(RunStatus::kNoSolution, "the search space is exhausted: the problem has no plan");
   const std::uint32_t node = open_.top().node;
+  const double value = open_.top().value;
   open_.pop();
   try {
     switch_to(node);
@@ -385,6 +386,11 @@ RunStatus Scheduler::best_first_cycle() {
   std::optional<std::vector<Fix>> fixes = ordered_fixes(*task);
   if (!fixes) return status_;
   const std::uint32_t source = position_of(*task);
+  if (auto logger = spdlog::get("ipem"); logger && logger->should_log(spdlog::level::trace))
+    logger->trace("expand plan {} (depth {}, value {}, {} steps): {} flaw(s), {} '{}', {} fix(es)",
+                  node, nodes_[node].depth, value, plan_size(), agenda->size(),
+                  sources_[source].info().flaw_class, sources_[source].describe(*plan_, task->flaw()),
+                  fixes->size());
   bool any = false;
   for (const Fix& fix : *fixes) {
     const std::size_t mark = plan_->mark();
@@ -400,19 +406,19 @@ RunStatus Scheduler::best_first_cycle() {
     const std::unique_ptr<Agenda> child_agenda = detect();
     if (!child_agenda) return status_;
     std::string what;
-    const auto value = call_strategy(
+    const auto child_value = call_strategy(
         [&] { return strategy_.strategy->evaluate(*plan_, child_agenda->entries()); }, what);
-    if (!value) return strategy_failed("evaluate", what);
+    if (!child_value) return strategy_failed("evaluate", what);
     // A flawless child is a solution now: testing it here saves expanding
     // the whole open list down to its value first.
     if (child_agenda->empty()) {
       std::string reason;
       if (accept(reason)) return finish(RunStatus::kSolved, "the plan has no flaw left");
-    } else if (std::isnan(*value) || std::isinf(*value)) {
+    } else if (std::isnan(*child_value) || std::isinf(*child_value)) {
       ++statistics_.pruned;
     } else {
       if (!fix.backtrackable) open_ = {};  // a commitment: its alternatives are gone
-      open_.push(OpenEntry{*value, child});
+      open_.push(OpenEntry{*child_value, child});
     }
     plan_->undo_to(mark);
     current_ = node;

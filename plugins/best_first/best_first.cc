@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "plugins/best_first/plan_guide.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/heuristics.h"
 #include "plugins/common/literal_match.h"
@@ -45,7 +46,9 @@ class BestFirst final : public ks::Strategy {
         reuse_(options.get_bool("reuse")),
         postpone_possible_conflicts_(options.get_bool("postpone-possible-conflicts")),
         hold_below_any_compound_(options.get_string("hold-open-conditions") == "below-compound"),
-        earliest_expansion_(options.get_string("expansion-order") == "earliest") {}
+        earliest_expansion_(options.get_string("expansion-order") == "earliest"),
+        use_guide_(options.get_string("guide") == "state-space"),
+        guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions"))} {}
 
   ks::SearchSettings search_settings() const override {
     return {ks::SearchRegime::kBestFirst, 0, 0, {"linearize.codesignation=possible"}};
@@ -99,6 +102,14 @@ class BestFirst final : public ks::Strategy {
                !common::is_synthetic_action(domain, plan.schema(s)))
         g += 1;
     }
+    // A plan that follows the guide is worth the guide steps still missing;
+    // every other plan is searched, by its own estimate, only after those.
+    double penalty = 0;
+    if (const PlanGuide* guide = plan_guide(plan)) {
+      const PlanGuide::Match match = guide->match(plan);
+      if (match.follows) return g + static_cast<double>(guide->needed() - match.matched);
+      penalty = kOffGuidePenalty;
+    }
     const bool relaxed_plan = heuristic_ == OpenConditionHeuristic::kRelaxedPlan && !hierarchical;
     relaxed_plan_goals_.clear();
     double h = 0;
@@ -143,10 +154,28 @@ class BestFirst final : public ks::Strategy {
     if (!relaxed_plan_goals_.empty())
       h +=
           common::relaxed_plan_cost(heuristics.relaxed, relaxed_plan_goals_, relaxed_plan_scratch_);
-    return g + (hierarchical ? htn_weight_ : weight_) * h;
+    return penalty + g + (hierarchical ? htn_weight_ : weight_) * h;
   }
 
  private:
+  // Above any value a plan that follows the guide can have.
+  static constexpr double kOffGuidePenalty = 1e6;
+
+  // The guide for the plan's task and CWD, searched for on first use and
+  // again whenever the CWD changes; nullptr when off or none was found.
+  const PlanGuide* plan_guide(const bb::Plan& plan) const {
+    if (!use_guide_) return nullptr;
+    std::size_t alive_facts = 0;
+    for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+      alive_facts += plan.cwd_fact_alive(fact);
+    const GuideKey key{&plan.task(), plan.cwd_slot_count(), alive_facts};
+    if (!guide_key_ || !(*guide_key_ == key)) {
+      guide_key_ = key;
+      guide_ = make_plan_guide(plan, guide_limits_);
+    }
+    return guide_ ? &*guide_ : nullptr;
+  }
+
   static std::size_t compounds_before(const bb::Plan& plan, bb::StepId step) {
     std::size_t count = 0;
     for (bb::StepId s = 2; s < plan.step_count(); ++s)
@@ -190,6 +219,16 @@ class BestFirst final : public ks::Strategy {
   bool postpone_possible_conflicts_;
   bool hold_below_any_compound_;
   bool earliest_expansion_;
+  bool use_guide_;
+  common::ForwardSearchLimits guide_limits_;
+  struct GuideKey {
+    const bb::PlanningTask* task;
+    std::size_t cwd_slots;
+    std::size_t cwd_facts;
+    friend bool operator==(const GuideKey&, const GuideKey&) = default;
+  };
+  mutable std::optional<GuideKey> guide_key_;
+  mutable std::optional<PlanGuide> guide_;
   mutable std::shared_ptr<const common::TaskHeuristics> heuristics_;
   mutable const bb::PlanningTask* current_task_ = nullptr;
   // evaluate's working memory, kept across calls (same thread, see tables).
@@ -240,7 +279,16 @@ ks::StrategyInfo best_first_info() {
        ks::enum_option("expansion-order", {"earliest", "fewest-fixes"}, "earliest",
                        "HTN: among compound steps that are not forced, expand first the one with "
                        "the fewest compound steps necessarily before it, or follow the flaw "
-                       "selection alone.")}};
+                       "selection alone."),
+       ks::enum_option("guide", {"state-space", "none"}, "state-space",
+                       "PDDL: first search the state space (greedy best-first on h_FF with "
+                       "helpful actions) for a sequential plan, then prefer the partial plans "
+                       "that follow its causal links (a deordering of it); every other plan "
+                       "stays in the search behind them. none: the estimate alone."),
+       ks::int_option("guide-expansions", 200000,
+                      "States the guide's search may expand before the strategy goes on "
+                      "without a guide.",
+                      0, 100000000)}};
 }
 
 ks::StrategyFactory best_first_factory() {

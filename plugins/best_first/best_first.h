@@ -3,21 +3,41 @@
 // after VHPOP (Younes & Simmons 2003) and RePOP (Nguyen & Kambhampati 2001),
 // extended to HTN plan-space search.
 //
-// Search: best-first over partial plans on f = g + weight * h, ties to the
-// newest plan. g counts the plan's real primitive steps plus its
-// expansions, so it grows with every step added and every method applied
-// and the search is complete: for any bound on f only finitely many plans
-// lie below it.
+// Search: best-first over partial plans on f = g + weight * h (`weight`,
+// default 1; `htn-weight`, default 5, for problems with an initial task
+// network, whose estimate is far below the work left), ties to the newest
+// plan. g counts the plan's real primitive steps plus its expansions, so it
+// grows with every step added and every method applied and the search is
+// complete: for any bound on f only finitely many plans lie below it.
+//
+// Guide (`guide=state-space`, the default for PDDL problems): before the
+// first plan is rated, a greedy best-first search in the state space from
+// the CWD (common::forward_search: h_FF with helpful actions, at most
+// `guide-expansions` states) looks for one sequential plan. Partial plans
+// that follow its causal links (plan_guide.h) are rated by the guide steps
+// they still lack and come first; all others keep the rating below plus a
+// constant above any guided value, so they are searched, in their own
+// order, only once the guided ones are used up. The plan space search thus
+// rebuilds the sequence as a partial-order plan (a deordering: only the
+// orderings its links and threats need) nearly without backtracking, and
+// stays complete when the guide leads nowhere. With no guide found, or with
+// `guide=none`, the search is the plain partial-order planner below. The
+// guide is searched again when the CWD changes.
 //
 // h, estimated for every new plan from its flaws:
-//   unsupported precondition  the additive relaxed cost h_add of the
-//                             literal under the plan's bindings (VHPOP's
-//                             ADD; common::RelaxedCosts), 0 if some live
-//                             step possibly before the consumer could
-//                             still supply it (reuse, VHPOP's ADDR); an
-//                             infinite cost is a dead end: the plan is
-//                             dropped. In an HTN problem new steps come
-//                             only from expansions, so each counts 1.
+//   unsupported precondition  with `heuristic=relaxed-plan` (default) the
+//                             open conditions together are priced as the
+//                             number of distinct ground actions of one
+//                             relaxed plan for them (RePOP, FF: a shared
+//                             subgoal counts once; common::relaxed_plan.h);
+//                             with `heuristic=add` each costs its h_add
+//                             under the plan's bindings (VHPOP's ADD). An
+//                             open condition some live step possibly before
+//                             its consumer could still supply costs 0
+//                             (`reuse`, VHPOP's ADDR); an unreachable one is
+//                             a dead end: the plan is dropped. In an HTN
+//                             problem new steps come only from expansions,
+//                             so each counts 1.
 //   unexpanded action         the least number of primitive steps any
 //                             decomposition of its task needs (the task
 //                             decomposition graph; infinite: dead end).
@@ -30,14 +50,26 @@
 //          expansions, then the newest step's flaw.
 //   zlifo  VHPOP's ZLIFO: dead ends and forced flaws first, then conflicts,
 //          then the most recent open condition.
+// Among expansions that are not forced, the compound step with the fewest
+// compound steps necessarily before it goes first (`expansion-order`): the
+// methods' preconditions then become checkable in network order, which on
+// totally ordered HTN problems is what progression search gains.
 // Held (Strategy::ready), while other work remains: conflicts whose
 // clobbering effect only possibly codesignates with the protected literal
 // (they may never become real: VHPOP's delayed separation); open
-// conditions that an unexpanded compound step may still come to supply.
+// conditions that an unexpanded compound step may still come to supply
+// (`hold-open-conditions`).
 //
 // Knowledge sources: linearize with codesignation=possible (TWEAK's
 // conflicts, so a finished plan is sound for every grounding); reduce
 // keeps its reachability pruning of new steps.
+//
+// Limits: the plan space of a PDDL problem is infinite (reduce new can
+// always add a step), so on a problem that is solvable under the delete
+// relaxation but not really, the search ends only with a budget. The
+// guide's search runs inside one call of the strategy: the control loop's
+// time limit is checked only once it returns, which `guide-expansions`
+// bounds.
 
 #include "knowledge_sources/plugin_api.h"
 

@@ -6,6 +6,7 @@ add_library(ipem_plugins_common STATIC
   literal_match.cc
   method_preconditions.cc
   grounding.cc
+  forward_search.cc
   per_task_cache.cc
   relaxed_costs.cc
   relaxed_estimate.cc

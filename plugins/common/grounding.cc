@@ -133,10 +133,15 @@ bool InstanceEnumerator::bind_rest(std::uint32_t parameter) {
 }
 
 RelaxedExploration explore_relaxed(const bb::PlanningTask& task) {
+  return explore_relaxed(task, task.problem.init);
+}
+
+RelaxedExploration explore_relaxed(const bb::PlanningTask& task,
+                                   std::span<const bb::GroundAtom> start) {
   const bb::Domain& domain = task.domain;
   RelaxedExploration result(domain.predicates.size());
   GroundAtomIndex& atoms = result.atoms;
-  for (const bb::GroundAtom& atom : task.problem.init) atoms.add(atom);
+  for (const bb::GroundAtom& atom : start) atoms.add(atom);
   result.init_count = atoms.size();
   result.reachable.assign(domain.actions.size(), false);
 

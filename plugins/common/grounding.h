@@ -102,6 +102,10 @@ struct RelaxedExploration {
 };
 
 RelaxedExploration explore_relaxed(const blackboard::PlanningTask& task);
+// The same fixpoint from another start (a state met during execution, say):
+// `start` takes the place of the problem's init, ids [0, init_count).
+RelaxedExploration explore_relaxed(const blackboard::PlanningTask& task,
+                                   std::span<const blackboard::GroundAtom> start);
 
 // The atom an effect or precondition literal denotes under a binding of
 // its action's parameters, written into `out` (whose storage is reused).

@@ -4,6 +4,8 @@ ipem_add_test(plugins_tests
     closed_world_test.cc
     reachability_test.cc
     heuristics_test.cc
+    forward_search_test.cc
+    plan_guide_test.cc
     linearize_test.cc
     expand_test.cc
     solve_test.cc
@@ -11,6 +13,7 @@ ipem_add_test(plugins_tests
     modules_test.cc
   LIBS
     ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
+    ipem_plugin_best_first_static
     ipem_knowledge_sources ipem_pddl ipem_solution)
 # modules_test.cc loads the three real modules.
 add_dependencies(plugins_tests ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand)

@@ -220,6 +220,42 @@ TEST(Scheduler, FiveBlocksWithBothStrategies) {
   }
 }
 
+// The state-space guide changes which plans come first, never what is
+// accepted: with and without it every example is solved and validated, and
+// following it the search expands fewer partial plans.
+TEST(Scheduler, BestFirstSolvesWithAndWithoutItsGuide) {
+  const std::string domain = [] {
+    std::ifstream in(example("blocks/domain.pddl"));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  Outcome guided, unguided;
+  for (const std::string guide : {"state-space", "none"}) {
+    SCOPED_TRACE(guide);
+    for (const Example& e : examples()) {
+      SCOPED_TRACE(e.problem);
+      PlannerRun run = PlannerRun::example_run(e.domain, e.problem);
+      run.start("best-first", {"guide=" + guide});
+      const Outcome out = run.finish(generous());
+      ASSERT_EQ(out.status, RunStatus::kSolved) << out.message;
+      EXPECT_FALSE(out.plan_text.empty());
+    }
+    PlannerRun run(pddl::read_strings(domain, kFiveBlocksProblem));
+    run.start("best-first", {"guide=" + guide});
+    (guide == "none" ? unguided : guided) = run.finish(generous());
+    ASSERT_EQ((guide == "none" ? unguided : guided).status, RunStatus::kSolved);
+  }
+  EXPECT_LT(guided.statistics.plans_expanded, unguided.statistics.plans_expanded);
+}
+
+// A guide search stopped by its own limit leaves the strategy without a
+// guide: the plain search still solves the problem.
+TEST(Scheduler, BestFirstWithoutRoomForItsGuideSearchesAlone) {
+  PlannerRun run = PlannerRun::example_run("blocks/domain.pddl", "blocks/sussman.pddl");
+  run.start("best-first", {"guide-expansions=0"});
+  const Outcome out = run.finish(generous());
+  ASSERT_EQ(out.status, RunStatus::kSolved) << out.message;
+}
+
 // The same decisions, statistics and final plan for 1 and 2 detection
 // threads (and for a block size that splits the plans into many blocks).
 TEST(Scheduler, ThreadCountChangesNothing) {

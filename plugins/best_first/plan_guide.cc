@@ -1,0 +1,185 @@
+#include "plugins/best_first/plan_guide.h"
+
+#include <map>
+#include <utility>
+
+#include "plugins/common/grounding.h"
+#include "plugins/common/method_preconditions.h"
+
+namespace ipem::plugins::best_first {
+
+namespace bb = ipem::blackboard;
+
+namespace {
+
+// The achiever of a precondition literal in the state the sequence has
+// reached: the last step that added a positive literal's atom (0 while it
+// holds from the start), the last step that deleted a negative literal's
+// atom (0 while it was false from the start).
+std::uint32_t achiever_of(const bb::GroundAtom& atom, bool positive,
+                          const std::map<bb::GroundAtom, std::uint32_t>& last_adder,
+                          const std::map<bb::GroundAtom, std::uint32_t>& last_deleter) {
+  const auto& last = positive ? last_adder : last_deleter;
+  const auto it = last.find(atom);
+  return it == last.end() ? 0 : it->second;
+}
+
+}  // namespace
+
+PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> sequence)
+    : sequence_(std::move(sequence)) {
+  const bb::Domain& domain = plan.domain();
+  const std::size_t n = sequence_.size();
+  std::map<bb::GroundAtom, std::uint32_t> last_adder, last_deleter;
+  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+    if (plan.cwd_fact_alive(fact)) last_adder.emplace(plan.cwd_fact(fact), 0);
+
+  bb::GroundAtom atom;
+  achiever_begin_.assign(1, 0);  // BEGIN has no preconditions
+  achiever_begin_.push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto guide_step = static_cast<std::uint32_t>(i + 1);
+    const bb::ActionSchema& action = domain.actions[sequence_[i].action];
+    for (const bb::Literal& literal : action.precondition.literals) {
+      common::ground_atom(literal.atom, sequence_[i].binding, atom);
+      achievers_.push_back(achiever_of(atom, literal.positive, last_adder, last_deleter));
+    }
+    achiever_begin_.push_back(static_cast<std::uint32_t>(achievers_.size()));
+    // PDDL's semantics: deletes first, so an action that deletes and adds an
+    // atom leaves it true.
+    for (const bool positive : {false, true})
+      for (const bb::Literal& effect : action.effects) {
+        if (effect.positive != positive) continue;
+        common::ground_atom(effect.atom, sequence_[i].binding, atom);
+        if (positive) {
+          last_adder[atom] = guide_step;
+        } else {
+          last_adder.erase(atom);
+          last_deleter[atom] = guide_step;
+        }
+      }
+  }
+  // END's preconditions are the goals, in the order the plan lists them.
+  const bb::Codesignation& bindings = plan.bindings();
+  for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
+    atom.predicate = goal.predicate;
+    atom.args.clear();
+    for (const bb::VarId arg : goal.args) atom.args.push_back(bindings.value(arg).value_or(0));
+    achievers_.push_back(achiever_of(atom, goal.positive, last_adder, last_deleter));
+  }
+  achiever_begin_.push_back(static_cast<std::uint32_t>(achievers_.size()));
+
+  // The steps END needs: the closure of its achievers.
+  std::vector<bool> needed(n + 2, false);
+  std::vector<std::uint32_t> stack{static_cast<std::uint32_t>(n + 1)};
+  while (!stack.empty()) {
+    const std::uint32_t step = stack.back();
+    stack.pop_back();
+    for (std::uint32_t k = achiever_begin_[step]; k < achiever_begin_[step + 1]; ++k) {
+      const std::uint32_t producer = achievers_[k];
+      if (producer == 0 || needed[producer]) continue;
+      needed[producer] = true;
+      ++needed_;
+      stack.push_back(producer);
+    }
+  }
+}
+
+bool PlanGuide::can_stand_for(const bb::Plan& plan, bb::StepId step,
+                              std::uint32_t guide_step) const {
+  const common::GroundStep& ground = sequence_[guide_step - 1];
+  if (plan.kind(step) != bb::StepKind::kPrimitive || plan.schema(step) != ground.action)
+    return false;
+  const std::span<const bb::VarId> args = plan.args(step);
+  if (args.size() != ground.binding.size()) return false;
+  const bb::Codesignation& bindings = plan.bindings();
+  for (std::size_t q = 0; q < args.size(); ++q) {
+    if (!bindings.can_denote(args[q], ground.binding[q])) return false;
+    for (std::size_t r = q + 1; r < args.size(); ++r) {
+      const bool same_object = ground.binding[q] == ground.binding[r];
+      if (!same_object && bindings.find(args[q]) == bindings.find(args[r])) return false;
+      if (same_object && bindings.separated(args[q], args[r])) return false;
+    }
+  }
+  return true;
+}
+
+PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
+  Match result;
+  const std::size_t end_index = sequence_.size() + 1;
+  index_of_step_.assign(plan.step_count(), -1);
+  guide_step_used_.assign(end_index + 1, false);
+  index_of_step_[bb::kBeginStep] = 0;
+  index_of_step_[bb::kEndStep] = static_cast<std::int64_t>(end_index);
+  worklist_.assign(1, bb::kEndStep);
+
+  // Steps take their guide step from the ranges they support, END first.
+  while (!worklist_.empty()) {
+    const bb::StepId consumer = worklist_.back();
+    worklist_.pop_back();
+    const auto consumer_index = static_cast<std::uint32_t>(index_of_step_[consumer]);
+    const std::uint32_t precondition_count =
+        achiever_begin_[consumer_index + 1] - achiever_begin_[consumer_index];
+    for (const bb::RangeId id : plan.ranges_consumed_by(consumer)) {
+      if (!plan.range_alive(id)) continue;
+      const bb::Range& range = plan.range(id);
+      if (range.precondition >= precondition_count) return result;
+      const std::uint32_t expected = achiever(consumer_index, range.precondition);
+      const bb::StepId producer = range.producer;
+      if (producer == bb::kBeginStep || expected == 0) {
+        if (producer != bb::kBeginStep || expected != 0) return result;
+        continue;
+      }
+      if (index_of_step_[producer] >= 0) {
+        if (index_of_step_[producer] != expected) return result;
+        continue;
+      }
+      if (guide_step_used_[expected] || !can_stand_for(plan, producer, expected)) return result;
+      index_of_step_[producer] = expected;
+      guide_step_used_[expected] = true;
+      ++result.matched;
+      worklist_.push_back(producer);
+    }
+  }
+
+  // Every real step must stand for a guide step, in the guide's order.
+  const bb::Domain& domain = plan.domain();
+  std::vector<bb::StepId>& mapped = worklist_;
+  for (bb::StepId s = 2; s < plan.step_count(); ++s) {
+    if (!plan.alive(s) || plan.kind(s) != bb::StepKind::kPrimitive ||
+        common::is_synthetic_action(domain, plan.schema(s)))
+      continue;
+    if (index_of_step_[s] < 0) return result;
+    mapped.push_back(s);
+  }
+  for (const bb::StepId a : mapped)
+    for (const bb::StepId b : mapped)
+      if (index_of_step_[a] > index_of_step_[b] && plan.necessarily_before(a, b)) return result;
+  worklist_.clear();
+  result.follows = true;
+  return result;
+}
+
+std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
+                                         const common::ForwardSearchLimits& limits) {
+  if (plan.problem().has_htn) return std::nullopt;
+  std::vector<bb::GroundAtom> state;
+  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+    if (plan.cwd_fact_alive(fact)) state.push_back(plan.cwd_fact(fact));
+  std::vector<common::GroundGoal> goals;
+  const bb::Codesignation& bindings = plan.bindings();
+  for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
+    common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
+    for (const bb::VarId arg : goal.args) {
+      const std::optional<bb::ObjectId> object = bindings.value(arg);
+      if (!object) return std::nullopt;
+      ground.atom.args.push_back(*object);
+    }
+    goals.push_back(std::move(ground));
+  }
+  common::ForwardSearchResult found = common::forward_search(plan.task(), state, goals, limits);
+  if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+  return PlanGuide(plan, std::move(found.plan));
+}
+
+}  // namespace ipem::plugins::best_first

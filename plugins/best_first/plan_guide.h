@@ -1,0 +1,72 @@
+#pragma once
+// A sequential ground plan (common::forward_search) seen as the causal
+// structure a partial plan may follow: for every precondition of every
+// step of the sequence, and every goal, the step that last achieved it
+// before (its achiever; BEGIN for what held from the start and was never
+// touched). A partial plan *follows* the guide when each of its steps
+// stands for a distinct step of the sequence, each protection range runs
+// from the achiever the guide names for that precondition, every step's
+// bindings can still denote the guide step's objects, and no ordering puts
+// steps against the sequence's order. Such a plan can always be completed
+// by adding the guide steps still missing, with the guide's links, ordered
+// as the sequence is: the sequence itself witnesses that nothing threatens
+// those links. So the best-first strategy can search the plans that follow
+// the guide almost without backtracking and keep every other plan as a
+// fallback, which leaves the search complete.
+//
+// Numbering: guide step i in [1, size()] is the sequence's element i - 1;
+// 0 stands for BEGIN and size() + 1 for END.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "blackboard/plan.h"
+#include "plugins/common/forward_search.h"
+
+namespace ipem::plugins::best_first {
+
+class PlanGuide {
+ public:
+  // `sequence` must be applicable from the plan's CWD and reach its goals
+  // (END's preconditions), as forward_search returns it.
+  PlanGuide(const blackboard::Plan& plan, std::vector<common::GroundStep> sequence);
+
+  std::size_t size() const { return sequence_.size(); }
+  // Guide steps END needs, directly or through other guide steps' links:
+  // the size of the deordered plan the guide leads to.
+  std::size_t needed() const { return needed_; }
+
+  struct Match {
+    bool follows = false;     // the plan follows the guide (see above)
+    std::size_t matched = 0;  // plan steps standing for a guide step
+  };
+  Match match(const blackboard::Plan& plan) const;
+
+ private:
+  // The guide step whose effect supports precondition `index` of guide step
+  // `step` (END included); 0 for BEGIN.
+  std::uint32_t achiever(std::uint32_t step, std::uint32_t index) const {
+    return achievers_[achiever_begin_[step] + index];
+  }
+  bool can_stand_for(const blackboard::Plan& plan, blackboard::StepId step,
+                     std::uint32_t guide_step) const;
+
+  std::vector<common::GroundStep> sequence_;
+  std::vector<std::uint32_t> achiever_begin_;  // per guide step incl. BEGIN and END, then the end
+  std::vector<std::uint32_t> achievers_;
+  std::size_t needed_ = 0;
+  // match's working memory (the strategy calls from one thread).
+  mutable std::vector<std::int64_t> index_of_step_;
+  mutable std::vector<bool> guide_step_used_;
+  mutable std::vector<blackboard::StepId> worklist_;
+};
+
+// The guide for `plan`'s task from its current CWD to its goals; nullopt
+// when the task is hierarchical, a goal is not ground, or the search found
+// no plan within `limits`.
+std::optional<PlanGuide> make_plan_guide(const blackboard::Plan& plan,
+                                         const common::ForwardSearchLimits& limits);
+
+}  // namespace ipem::plugins::best_first

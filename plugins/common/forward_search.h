@@ -1,0 +1,75 @@
+#pragma once
+// A state-space planner the plan-space strategies use as a guide: greedy
+// best-first search over ground states with the FF heuristic and helpful
+// actions (Hoffmann & Nebel 2001; the lazy "preferred operator" queues of
+// Fast Downward's LAMA setting, Richter & Westphal 2010), returning one
+// sequential plan. The best-first strategy then follows its causal
+// structure through the plan space (best_first.h), so the partial plan it
+// builds on the blackboard is a deordering of this sequence wherever the
+// two agree.
+//
+// Grounding: every instance of a non-synthetic action whose positive
+// preconditions are reachable under the delete relaxation from the given
+// state (grounding.h), with its positive and negative preconditions, adds
+// and deletes as atom ids; equalities are checked while grounding.
+// Negative preconditions and goals follow the closed world: an atom not in
+// the state is false.
+//
+// Plan quality: the first plan comes from greedy search; weighted passes
+// (g + w * h_FF for w = 5, 3, 2, 1, lazy, reopening states reached on a
+// shorter path, cut at the best length so far) then look for shorter ones
+// within their own budget, as LAMA's restarts do, and every plan found is
+// shortened by greedy action elimination (leave out an action and what
+// then no longer applies, keep it if the goals still hold).
+//
+// Cost: one call grounds once and searches until a plan is found, the
+// state space is exhausted (kExhausted) or the expansion limit is reached
+// (kLimit). Single-threaded; it reads only the task and its arguments.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "blackboard/plan_types.h"
+#include "blackboard/schema.h"
+
+namespace ipem::plugins::common {
+
+// One step of a sequential ground plan: an action and one object per
+// parameter.
+struct GroundStep {
+  blackboard::ActionId action = 0;
+  std::vector<blackboard::ObjectId> binding;
+  friend bool operator==(const GroundStep&, const GroundStep&) = default;
+};
+
+// A ground goal literal: the atom holds (positive) or does not.
+struct GroundGoal {
+  blackboard::GroundAtom atom;
+  bool positive = true;
+};
+
+struct ForwardSearchLimits {
+  std::size_t max_expansions = 200000;  // states the first, greedy search may expand
+  // States the passes after the first plan may expand, together, looking
+  // for a shorter one (0: keep the first plan, after action elimination).
+  std::size_t improvement_expansions = 20000;
+};
+
+struct ForwardSearchResult {
+  enum class Outcome : std::uint8_t { kFound, kExhausted, kLimit };
+  Outcome outcome = Outcome::kLimit;
+  std::vector<GroundStep> plan;  // when kFound: applicable in turn, goals hold at the end
+  std::size_t expansions = 0;
+};
+
+// Searches from `state` (the atoms that hold; every other atom is false) for
+// a sequence of ground actions of `task` after which every goal holds.
+ForwardSearchResult forward_search(const blackboard::PlanningTask& task,
+                                   std::span<const blackboard::GroundAtom> state,
+                                   std::span<const GroundGoal> goals,
+                                   const ForwardSearchLimits& limits = {});
+
+}  // namespace ipem::plugins::common

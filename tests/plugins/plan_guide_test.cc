@@ -1,0 +1,106 @@
+// The best-first strategy's guide (plugins/best_first/plan_guide.h) on the
+// Sussman anomaly: which partial plans follow a sequential plan's causal
+// structure and which leave it.
+
+#include "plugins/best_first/plan_guide.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/plugins/plugin_test_support.h"
+
+namespace ipem::plugins::testing {
+namespace {
+
+using best_first::PlanGuide;
+
+class GuideSussman : public ::testing::Test {
+ protected:
+  bb::PlanningTask task_ = read_example("blocks/domain.pddl", "blocks/sussman.pddl");
+  bb::Plan plan_{task_};
+  bb::ActionId move_ = action(task_, "move");
+
+  common::GroundStep move(const std::string& b, const std::string& from, const std::string& to) {
+    return {move_, {object(task_, b), object(task_, from), object(task_, to)}};
+  }
+  // The optimal plan: c off a, b onto c, a onto b.
+  PlanGuide guide() {
+    return PlanGuide(plan_, {move("c", "a", "t3"), move("b", "t2", "c"), move("a", "t1", "b")});
+  }
+  // move(?b, ?from, ?to) supporting goal `goal` (on(?b, ?to)) of END.
+  bb::StepId add_mover(std::uint32_t goal) {
+    const bb::StepId step = *plan_.add_primitive_step(move_);
+    EXPECT_TRUE(plan_.add_range(step, 0, bb::kEndStep, goal));
+    return step;
+  }
+};
+
+TEST_F(GuideSussman, TheEmptyPlanFollowsAndAllThreeStepsAreNeeded) {
+  const PlanGuide g = guide();
+  EXPECT_EQ(g.size(), 3u);
+  EXPECT_EQ(g.needed(), 3u);
+  const PlanGuide::Match m = g.match(plan_);
+  EXPECT_TRUE(m.follows);
+  EXPECT_EQ(m.matched, 0u);
+}
+
+TEST_F(GuideSussman, StepsSupportingTheGoalsStandForTheirAchievers) {
+  const PlanGuide g = guide();
+  add_mover(0);  // on(a, b): the guide's third step
+  EXPECT_TRUE(g.match(plan_).follows);
+  EXPECT_EQ(g.match(plan_).matched, 1u);
+  add_mover(1);  // on(b, c): the second
+  const PlanGuide::Match m = g.match(plan_);
+  EXPECT_TRUE(m.follows);
+  EXPECT_EQ(m.matched, 2u);
+}
+
+TEST_F(GuideSussman, AnOrderingAgainstTheSequenceLeavesTheGuide) {
+  const PlanGuide g = guide();
+  const bb::StepId a_onto_b = add_mover(0);          // guide step 3
+  const bb::StepId b_onto_c = add_mover(1);          // guide step 2
+  ASSERT_TRUE(plan_.add_order(b_onto_c, a_onto_b));  // as in the sequence
+  EXPECT_TRUE(g.match(plan_).follows);
+  bb::Plan reversed{task_};
+  const bb::StepId first = *reversed.add_primitive_step(move_);
+  ASSERT_TRUE(reversed.add_range(first, 0, bb::kEndStep, 0));
+  const bb::StepId second = *reversed.add_primitive_step(move_);
+  ASSERT_TRUE(reversed.add_range(second, 0, bb::kEndStep, 1));
+  ASSERT_TRUE(reversed.add_order(first, second));  // a onto b before b onto c
+  EXPECT_FALSE(g.match(reversed).follows);
+}
+
+TEST_F(GuideSussman, BindingsThatCannotDenoteTheGuideStepLeaveIt) {
+  const PlanGuide g = guide();
+  const bb::StepId a_onto_b = add_mover(0);
+  // The guide moves a from t1; binding ?from to c contradicts it.
+  ASSERT_TRUE(plan_.codesignate(plan_.args(a_onto_b)[1], object(task_, "c")));
+  EXPECT_FALSE(g.match(plan_).follows);
+}
+
+TEST_F(GuideSussman, AStepStandingForNoGuideStepLeavesIt) {
+  const PlanGuide g = guide();
+  add_mover(0);
+  // A step that supports nothing stands for no guide step.
+  ASSERT_TRUE(plan_.add_primitive_step(move_).has_value());
+  EXPECT_FALSE(g.match(plan_).follows);
+}
+
+TEST_F(GuideSussman, TheGuideIsSearchedFromTheCwd) {
+  const std::optional<PlanGuide> g = best_first::make_plan_guide(plan_, {});
+  ASSERT_TRUE(g.has_value());
+  EXPECT_GE(g->size(), g->needed());
+  EXPECT_GE(g->needed(), 3u);
+  EXPECT_TRUE(g->match(plan_).follows);
+}
+
+TEST(Guide, NoGuideForAHierarchicalProblemOrWithoutRoomToSearch) {
+  const bb::PlanningTask htn = read_example("transport/domain.hddl", "transport/two-packages.hddl");
+  const bb::Plan htn_plan{htn};
+  EXPECT_FALSE(best_first::make_plan_guide(htn_plan, {}).has_value());
+  const bb::PlanningTask blocks = read_example("blocks/domain.pddl", "blocks/sussman.pddl");
+  const bb::Plan plan{blocks};
+  EXPECT_FALSE(best_first::make_plan_guide(plan, common::ForwardSearchLimits{0}).has_value());
+}
+
+}  // namespace
+}  // namespace ipem::plugins::testing
