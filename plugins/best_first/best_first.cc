@@ -48,7 +48,8 @@ class BestFirst final : public ks::Strategy {
         hold_below_any_compound_(options.get_string("hold-open-conditions") == "below-compound"),
         earliest_expansion_(options.get_string("expansion-order") == "earliest"),
         use_guide_(options.get_string("guide") == "state-space"),
-        guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions"))} {}
+        guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions")),
+                      static_cast<std::size_t>(options.get_int("guide-improvement-expansions"))} {}
 
   ks::SearchSettings search_settings() const override {
     return {ks::SearchRegime::kBestFirst, 0, 0, {"linearize.codesignation=possible"}};
@@ -288,6 +289,10 @@ ks::StrategyInfo best_first_info() {
        ks::int_option("guide-expansions", 200000,
                       "States the guide's search may expand before the strategy goes on "
                       "without a guide.",
+                      0, 100000000),
+       ks::int_option("guide-improvement-expansions", 20000,
+                      "States the guide's search may expand, after its first plan, looking for "
+                      "shorter ones (0: the first plan, shortened by action elimination).",
                       0, 100000000)}};
 }
 

@@ -10,19 +10,21 @@
 // grows with every step added and every method applied and the search is
 // complete: for any bound on f only finitely many plans lie below it.
 //
-// Guide (`guide=state-space`, the default for PDDL problems): before the
-// first plan is rated, a greedy best-first search in the state space from
-// the CWD (common::forward_search: h_FF with helpful actions, at most
-// `guide-expansions` states) looks for one sequential plan. Partial plans
-// that follow its causal links (plan_guide.h) are rated by the guide steps
-// they still lack and come first; all others keep the rating below plus a
-// constant above any guided value, so they are searched, in their own
-// order, only once the guided ones are used up. The plan space search thus
-// rebuilds the sequence as a partial-order plan (a deordering: only the
-// orderings its links and threats need) nearly without backtracking, and
-// stays complete when the guide leads nowhere. With no guide found, or with
-// `guide=none`, the search is the plain partial-order planner below. The
-// guide is searched again when the CWD changes.
+// Guide (`guide=state-space`, the default): before the first plan is
+// rated, a search in the state space from the CWD looks for one plan: for
+// PDDL greedy best-first search on h_FF with helpful actions
+// (common::forward_search), for HDDL progression search over states and
+// task networks (common::htn_search), both within `guide-expansions`
+// states. Partial plans that follow it (plan_guide.h: the guide's causal
+// links, and for HDDL its methods) are rated by the work they still lack
+// and come first; all others keep the rating below plus a constant above
+// any guided value, so they are searched, in their own order, only once
+// the guided ones are used up. The plan-space search thus rebuilds the
+// guide as a partial-order plan (a deordering: only the orderings its links
+// and threats need) nearly without backtracking, and stays complete when
+// the guide leads nowhere. With no guide found, or with `guide=none`, the
+// search is the plain partial-order planner below. The guide is searched
+// again when the CWD changes.
 //
 // h, estimated for every new plan from its flaws:
 //   unsupported precondition  with `heuristic=relaxed-plan` (default) the

@@ -28,6 +28,39 @@ std::uint32_t achiever_of(const bb::GroundAtom& atom, bool positive,
 
 PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> sequence)
     : sequence_(std::move(sequence)) {
+  compute_achievers(plan);
+  // The steps END needs: the closure of its achievers.
+  const std::size_t n = sequence_.size();
+  std::vector<bool> needed(n + 2, false);
+  std::vector<std::uint32_t> stack{static_cast<std::uint32_t>(n + 1)};
+  while (!stack.empty()) {
+    const std::uint32_t step = stack.back();
+    stack.pop_back();
+    for (std::uint32_t k = achiever_begin_[step]; k < achiever_begin_[step + 1]; ++k) {
+      const std::uint32_t producer = achievers_[k];
+      if (producer == 0 || needed[producer]) continue;
+      needed[producer] = true;
+      ++needed_;
+      stack.push_back(producer);
+    }
+  }
+}
+
+PlanGuide::PlanGuide(const bb::Plan& plan, common::HtnSearchResult decomposition)
+    : hierarchical_(true),
+      nodes_(std::move(decomposition.nodes)),
+      roots_(std::move(decomposition.roots)) {
+  const bb::Domain& domain = plan.domain();
+  for (const std::uint32_t node : decomposition.sequence)
+    sequence_.push_back({nodes_[node].index, nodes_[node].args});
+  compute_achievers(plan);
+  // All of a decomposition is needed: every compound task is expanded once
+  // and every real primitive step stays.
+  for (const common::DecompositionNode& node : nodes_)
+    needed_ += !node.primitive || !common::is_synthetic_action(domain, node.index);
+}
+
+void PlanGuide::compute_achievers(const bb::Plan& plan) {
   const bb::Domain& domain = plan.domain();
   const std::size_t n = sequence_.size();
   std::map<bb::GroundAtom, std::uint32_t> last_adder, last_deleter;
@@ -35,8 +68,7 @@ PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> seque
     if (plan.cwd_fact_alive(fact)) last_adder.emplace(plan.cwd_fact(fact), 0);
 
   bb::GroundAtom atom;
-  achiever_begin_.assign(1, 0);  // BEGIN has no preconditions
-  achiever_begin_.push_back(0);
+  achiever_begin_.assign(2, 0);  // BEGIN has no preconditions
   for (std::size_t i = 0; i < n; ++i) {
     const auto guide_step = static_cast<std::uint32_t>(i + 1);
     const bb::ActionSchema& action = domain.actions[sequence_[i].action];
@@ -68,35 +100,17 @@ PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> seque
     achievers_.push_back(achiever_of(atom, goal.positive, last_adder, last_deleter));
   }
   achiever_begin_.push_back(static_cast<std::uint32_t>(achievers_.size()));
-
-  // The steps END needs: the closure of its achievers.
-  std::vector<bool> needed(n + 2, false);
-  std::vector<std::uint32_t> stack{static_cast<std::uint32_t>(n + 1)};
-  while (!stack.empty()) {
-    const std::uint32_t step = stack.back();
-    stack.pop_back();
-    for (std::uint32_t k = achiever_begin_[step]; k < achiever_begin_[step + 1]; ++k) {
-      const std::uint32_t producer = achievers_[k];
-      if (producer == 0 || needed[producer]) continue;
-      needed[producer] = true;
-      ++needed_;
-      stack.push_back(producer);
-    }
-  }
 }
 
-bool PlanGuide::can_stand_for(const bb::Plan& plan, bb::StepId step,
-                              std::uint32_t guide_step) const {
-  const common::GroundStep& ground = sequence_[guide_step - 1];
-  if (plan.kind(step) != bb::StepKind::kPrimitive || plan.schema(step) != ground.action)
-    return false;
+bool PlanGuide::can_denote(const bb::Plan& plan, bb::StepId step,
+                           std::span<const bb::ObjectId> objects) const {
   const std::span<const bb::VarId> args = plan.args(step);
-  if (args.size() != ground.binding.size()) return false;
+  if (args.size() != objects.size()) return false;
   const bb::Codesignation& bindings = plan.bindings();
   for (std::size_t q = 0; q < args.size(); ++q) {
-    if (!bindings.can_denote(args[q], ground.binding[q])) return false;
+    if (!bindings.can_denote(args[q], objects[q])) return false;
     for (std::size_t r = q + 1; r < args.size(); ++r) {
-      const bool same_object = ground.binding[q] == ground.binding[r];
+      const bool same_object = objects[q] == objects[r];
       if (!same_object && bindings.find(args[q]) == bindings.find(args[r])) return false;
       if (same_object && bindings.separated(args[q], args[r])) return false;
     }
@@ -104,13 +118,95 @@ bool PlanGuide::can_stand_for(const bb::Plan& plan, bb::StepId step,
   return true;
 }
 
+bool PlanGuide::can_stand_for(const bb::Plan& plan, bb::StepId step,
+                              std::uint32_t guide_step) const {
+  const common::GroundStep& ground = sequence_[guide_step - 1];
+  return plan.kind(step) == bb::StepKind::kPrimitive && plan.schema(step) == ground.action &&
+         can_denote(plan, step, ground.binding);
+}
+
+bool PlanGuide::match_hierarchy(const bb::Plan& plan, std::size_t& matched) const {
+  const std::span<const bb::StepId> network = plan.network_steps();
+  if (network.size() != roots_.size()) return false;
+  node_stack_.clear();
+  for (std::size_t i = 0; i < network.size(); ++i) node_stack_.emplace_back(network[i], roots_[i]);
+  const bb::Domain& domain = plan.domain();
+  while (!node_stack_.empty()) {
+    const auto [step, node_id] = node_stack_.back();
+    node_stack_.pop_back();
+    const common::DecompositionNode& node = nodes_[node_id];
+    if (step >= plan.step_count() || plan.schema(step) != node.index) return false;
+    if (node.primitive) {
+      if (plan.kind(step) != bb::StepKind::kPrimitive || !can_denote(plan, step, node.args))
+        return false;
+      index_of_step_[step] = node.position + 1;
+      matched += !common::is_synthetic_action(domain, node.index);
+      continue;
+    }
+    if (plan.kind(step) != bb::StepKind::kCompound) return false;
+    if (!plan.expanded(step)) {
+      if (!can_denote(plan, step, node.args)) return false;
+      continue;
+    }
+    if (plan.expansion_method(step) != node.method) return false;
+    const std::span<const bb::StepId> children = plan.children(step);
+    if (children.size() != node.children.size()) return false;
+    ++matched;
+    for (std::size_t k = 0; k < children.size(); ++k)
+      node_stack_.emplace_back(children[k], node.children[k]);
+  }
+  return true;
+}
+
+bool PlanGuide::links_and_orders_agree(const bb::Plan& plan) const {
+  const bb::Domain& domain = plan.domain();
+  std::vector<bb::StepId>& mapped = worklist_;
+  mapped.clear();
+  for (bb::StepId s = 1; s < plan.step_count(); ++s) {
+    if (!plan.alive(s) || index_of_step_[s] < 0) continue;
+    const bool end = s == bb::kEndStep;
+    if (!end && common::is_synthetic_action(domain, plan.schema(s))) continue;
+    if (!end) mapped.push_back(s);
+    const auto index = static_cast<std::uint32_t>(index_of_step_[s]);
+    const std::uint32_t precondition_count = achiever_begin_[index + 1] - achiever_begin_[index];
+    for (const bb::RangeId id : plan.ranges_consumed_by(s)) {
+      if (!plan.range_alive(id)) continue;
+      const bb::Range& range = plan.range(id);
+      if (range.precondition >= precondition_count) return false;
+      const std::uint32_t expected = achiever(index, range.precondition);
+      if (range.producer == bb::kBeginStep) {
+        if (expected != 0) return false;
+      } else if (index_of_step_[range.producer] != expected) {
+        return false;
+      }
+    }
+  }
+  for (const bb::StepId a : mapped)
+    for (const bb::StepId b : mapped)
+      if (index_of_step_[a] > index_of_step_[b] && plan.necessarily_before(a, b)) return false;
+  return true;
+}
+
 PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
   Match result;
   const std::size_t end_index = sequence_.size() + 1;
   index_of_step_.assign(plan.step_count(), -1);
-  guide_step_used_.assign(end_index + 1, false);
   index_of_step_[bb::kBeginStep] = 0;
   index_of_step_[bb::kEndStep] = static_cast<std::int64_t>(end_index);
+  if (hierarchical_) {
+    std::size_t matched = 0;
+    if (!match_hierarchy(plan, matched)) return result;
+    // Every live step must have been reached from the initial network.
+    for (bb::StepId s = 2; s < plan.step_count(); ++s)
+      if (plan.alive(s) && index_of_step_[s] < 0 && plan.kind(s) == bb::StepKind::kPrimitive &&
+          !common::is_synthetic_action(plan.domain(), plan.schema(s)))
+        return result;
+    if (!links_and_orders_agree(plan)) return result;
+    result.follows = true;
+    result.matched = matched;
+    return result;
+  }
+  guide_step_used_.assign(end_index + 1, false);
   worklist_.assign(1, bb::kEndStep);
 
   // Steps take their guide step from the ranges they support, END first.
@@ -162,7 +258,6 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
 
 std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
                                          const common::ForwardSearchLimits& limits) {
-  if (plan.problem().has_htn) return std::nullopt;
   std::vector<bb::GroundAtom> state;
   for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
     if (plan.cwd_fact_alive(fact)) state.push_back(plan.cwd_fact(fact));
@@ -176,6 +271,11 @@ std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
       ground.atom.args.push_back(*object);
     }
     goals.push_back(std::move(ground));
+  }
+  if (plan.problem().has_htn) {
+    common::HtnSearchResult found = common::htn_search(plan.task(), state, goals, limits);
+    if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+    return PlanGuide(plan, std::move(found));
   }
   common::ForwardSearchResult found = common::forward_search(plan.task(), state, goals, limits);
   if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;

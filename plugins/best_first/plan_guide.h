@@ -14,16 +14,28 @@
 // the guide almost without backtracking and keep every other plan as a
 // fallback, which leaves the search complete.
 //
+// On a hierarchical problem the guide is a decomposition
+// (common::htn_search) and its primitive steps in the order applied. A plan
+// follows it when, in addition, its initial network's steps stand for the
+// decomposition's roots, every expanded step used the method the
+// decomposition chose, with children standing for the method's nodes, and
+// every unexpanded step can still denote its node's task. Method
+// precondition steps (synthetic) are left out of the matching: their
+// bindings are those of the children they precede.
+//
 // Numbering: guide step i in [1, size()] is the sequence's element i - 1;
 // 0 stands for BEGIN and size() + 1 for END.
 
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "blackboard/plan.h"
 #include "plugins/common/forward_search.h"
+#include "plugins/common/htn_search.h"
 
 namespace ipem::plugins::best_first {
 
@@ -32,15 +44,19 @@ class PlanGuide {
   // `sequence` must be applicable from the plan's CWD and reach its goals
   // (END's preconditions), as forward_search returns it.
   PlanGuide(const blackboard::Plan& plan, std::vector<common::GroundStep> sequence);
+  // A decomposition of the plan's initial task network.
+  PlanGuide(const blackboard::Plan& plan, common::HtnSearchResult decomposition);
 
   std::size_t size() const { return sequence_.size(); }
-  // Guide steps END needs, directly or through other guide steps' links:
-  // the size of the deordered plan the guide leads to.
+  // The work the guide leads to, counted as the strategy's g counts it:
+  // PDDL, the guide steps END needs, directly or through other guide steps'
+  // links (the size of the deordered plan); HTN, the decomposition's
+  // primitive steps (synthetic ones aside) and compound tasks.
   std::size_t needed() const { return needed_; }
 
   struct Match {
     bool follows = false;     // the plan follows the guide (see above)
-    std::size_t matched = 0;  // plan steps standing for a guide step
+    std::size_t matched = 0;  // of needed(): the plan's steps and expansions standing for it
   };
   Match match(const blackboard::Plan& plan) const;
 
@@ -50,22 +66,35 @@ class PlanGuide {
   std::uint32_t achiever(std::uint32_t step, std::uint32_t index) const {
     return achievers_[achiever_begin_[step] + index];
   }
+  void compute_achievers(const blackboard::Plan& plan);
+  bool can_denote(const blackboard::Plan& plan, blackboard::StepId step,
+                  std::span<const blackboard::ObjectId> objects) const;
   bool can_stand_for(const blackboard::Plan& plan, blackboard::StepId step,
                      std::uint32_t guide_step) const;
+  // HTN: maps the plan's hierarchy onto the decomposition, counting the
+  // matched work; false when they disagree.
+  bool match_hierarchy(const blackboard::Plan& plan, std::size_t& matched) const;
+  // Whether the ranges and orderings of the steps index_of_step_ maps agree
+  // with the guide.
+  bool links_and_orders_agree(const blackboard::Plan& plan) const;
 
   std::vector<common::GroundStep> sequence_;
   std::vector<std::uint32_t> achiever_begin_;  // per guide step incl. BEGIN and END, then the end
   std::vector<std::uint32_t> achievers_;
   std::size_t needed_ = 0;
+  bool hierarchical_ = false;
+  std::vector<common::DecompositionNode> nodes_;  // HTN only
+  std::vector<std::uint32_t> roots_;
   // match's working memory (the strategy calls from one thread).
   mutable std::vector<std::int64_t> index_of_step_;
   mutable std::vector<bool> guide_step_used_;
   mutable std::vector<blackboard::StepId> worklist_;
+  mutable std::vector<std::pair<blackboard::StepId, std::uint32_t>> node_stack_;
 };
 
-// The guide for `plan`'s task from its current CWD to its goals; nullopt
-// when the task is hierarchical, a goal is not ground, or the search found
-// no plan within `limits`.
+// The guide for `plan`'s task from its current CWD to its goals (and, for
+// an HTN problem, through its initial task network); nullopt when a goal
+// is not ground or the search found no plan within `limits`.
 std::optional<PlanGuide> make_plan_guide(const blackboard::Plan& plan,
                                          const common::ForwardSearchLimits& limits);
 

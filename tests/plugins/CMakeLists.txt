@@ -5,6 +5,7 @@ ipem_add_test(plugins_tests
     reachability_test.cc
     heuristics_test.cc
     forward_search_test.cc
+    htn_search_test.cc
     plan_guide_test.cc
     linearize_test.cc
     expand_test.cc

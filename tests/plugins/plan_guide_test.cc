@@ -93,13 +93,43 @@ TEST_F(GuideSussman, TheGuideIsSearchedFromTheCwd) {
   EXPECT_TRUE(g->match(plan_).follows);
 }
 
-TEST(Guide, NoGuideForAHierarchicalProblemOrWithoutRoomToSearch) {
-  const bb::PlanningTask htn = read_example("transport/domain.hddl", "transport/two-packages.hddl");
-  const bb::Plan htn_plan{htn};
-  EXPECT_FALSE(best_first::make_plan_guide(htn_plan, {}).has_value());
+TEST(Guide, NoGuideWithoutRoomToSearch) {
   const bb::PlanningTask blocks = read_example("blocks/domain.pddl", "blocks/sussman.pddl");
   const bb::Plan plan{blocks};
-  EXPECT_FALSE(best_first::make_plan_guide(plan, common::ForwardSearchLimits{0}).has_value());
+  EXPECT_FALSE(best_first::make_plan_guide(plan, common::ForwardSearchLimits{0, 0}).has_value());
+}
+
+// On an HTN problem the guide is a decomposition: the initial network
+// follows it, and so does its expansion by the method the decomposition
+// chose, while another method leaves it.
+TEST(Guide, AHierarchicalPlanFollowsTheDecompositionsMethods) {
+  const bb::PlanningTask task =
+      read_example("transport/domain.hddl", "transport/two-packages.hddl");
+  bb::Plan plan{task};
+  const std::optional<PlanGuide> g = best_first::make_plan_guide(plan, {});
+  ASSERT_TRUE(g.has_value());
+  EXPECT_GT(g->needed(), plan.network_steps().size());
+  const PlanGuide::Match root = g->match(plan);
+  EXPECT_TRUE(root.follows);
+  EXPECT_EQ(root.matched, 0u);
+
+  const std::unique_ptr<ks::KnowledgeSource> expand = make_expand();
+  const std::vector<ks::Flaw> flaws = detect_all(*expand, plan);
+  ASSERT_FALSE(flaws.empty());
+  const std::vector<ks::Fix> fixes = expand->fixes(plan, flaws[0]);
+  std::size_t following = 0;
+  for (const ks::Fix& fix : fixes) {
+    const std::size_t mark = plan.mark();
+    if (!expand->apply(plan, flaws[0], fix)) continue;
+    const PlanGuide::Match m = g->match(plan);
+    if (m.follows) {
+      ++following;
+      EXPECT_GE(m.matched, 1u);  // the expansion and the primitive steps it adds
+    }
+    plan.undo_to(mark);
+  }
+  // The decomposition took exactly one of the methods.
+  EXPECT_EQ(following, 1u);
 }
 
 }  // namespace
