@@ -18,7 +18,7 @@
 
 # Must match kPluginApiVersion in knowledge_sources/plugin_api.h (checked by a
 # static_assert in every plugin).
-set(IPEM_PLUGIN_API_VERSION 2)
+set(IPEM_PLUGIN_API_VERSION 3)
 set(IPEM_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/lib/ipem/plugins")
 set(IPEM_PLUGIN_INSTALL_DIR "lib/ipem/plugins")
 

@@ -7,6 +7,8 @@ namespace ipem::knowledge_sources {
 AgendaEntry::~AgendaEntry() = default;
 Strategy::~Strategy() = default;
 
+void Strategy::begin_run(std::optional<std::chrono::steady_clock::time_point> /*deadline*/) const {}
+
 bool Strategy::ready(const blackboard::Plan& /*plan*/, const AgendaEntry& /*task*/) const {
   return true;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The strategy interface of plugin API v2: the scheduler's conflict
+// The strategy interface of plugin API v3: the scheduler's conflict
 // resolution (paper section 3.4). A strategy chooses the search regime
 // (depth-first with chronological backtracking, or best-first over partial
 // plans), which task of the agenda to work on next, the order in which to
@@ -9,11 +9,13 @@
 
 #include <boost/config.hpp>
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -98,6 +100,12 @@ class BOOST_SYMBOL_VISIBLE Strategy {
 
   // Read once, when the scheduler starts.
   virtual SearchSettings search_settings() const = 0;
+
+  // Called at the start of every Scheduler::run with the time by which that
+  // run must end (nullopt: no time limit). The loop checks its budgets only
+  // between calls, so a strategy that does long work inside one call (a
+  // guide search, say) stops it by then. Default: ignores it.
+  virtual void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const;
 
   // Whether the task may be worked on now. A task that is not ready is held
   // (e.g. a precondition that a compound step may still come to produce

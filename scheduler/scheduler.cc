@@ -137,6 +137,20 @@ RunStatus Scheduler::run(const Budget& budget) {
   if (status == RunStatus::kTimeLimit || status == RunStatus::kStepLimit ||
       status == RunStatus::kMemoryLimit)
     status = status_ = RunStatus::kRunning;
+  if (status == RunStatus::kRunning) {
+    std::optional<std::chrono::steady_clock::time_point> deadline;
+    if (budget.time)
+      deadline =
+          start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(*budget.time);
+    std::string what;
+    const auto told = call_strategy(
+        [&] {
+          strategy_.strategy->begin_run(deadline);
+          return true;
+        },
+        what);
+    if (!told) status = strategy_failed("begin_run", what);
+  }
   // Reading /proc costs a system call; the resident set moves slowly.
   constexpr std::uint64_t kMemoryCheckInterval = 16;
   for (std::uint64_t cycle = 0; status == RunStatus::kRunning; ++cycle) {
@@ -389,8 +403,8 @@ RunStatus Scheduler::best_first_cycle() {
   if (auto logger = spdlog::get("ipem"); logger && logger->should_log(spdlog::level::trace))
     logger->trace("expand plan {} (depth {}, value {}, {} steps): {} flaw(s), {} '{}', {} fix(es)",
                   node, nodes_[node].depth, value, plan_size(), agenda->size(),
-                  sources_[source].info().flaw_class, sources_[source].describe(*plan_, task->flaw()),
-                  fixes->size());
+                  sources_[source].info().flaw_class,
+                  sources_[source].describe(*plan_, task->flaw()), fixes->size());
   bool any = false;
   for (const Fix& fix : *fixes) {
     const std::size_t mark = plan_->mark();

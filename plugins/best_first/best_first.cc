@@ -1,5 +1,6 @@
 #include "plugins/best_first/best_first.h"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -49,7 +50,12 @@ class BestFirst final : public ks::Strategy {
         earliest_expansion_(options.get_string("expansion-order") == "earliest"),
         use_guide_(options.get_string("guide") == "state-space"),
         guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions")),
-                      static_cast<std::size_t>(options.get_int("guide-improvement-expansions"))} {}
+                      static_cast<std::size_t>(options.get_int("guide-improvement-expansions")),
+                      std::nullopt} {}
+
+  void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const override {
+    guide_limits_.deadline = deadline;
+  }
 
   ks::SearchSettings search_settings() const override {
     return {ks::SearchRegime::kBestFirst, 0, 0, {"linearize.codesignation=possible"}};
@@ -221,7 +227,7 @@ class BestFirst final : public ks::Strategy {
   bool hold_below_any_compound_;
   bool earliest_expansion_;
   bool use_guide_;
-  common::ForwardSearchLimits guide_limits_;
+  mutable common::ForwardSearchLimits guide_limits_;  // deadline: begin_run's
   struct GuideKey {
     const bb::PlanningTask* task;
     std::size_t cwd_slots;
@@ -286,7 +292,7 @@ ks::StrategyInfo best_first_info() {
                        "helpful actions) for a sequential plan, then prefer the partial plans "
                        "that follow its causal links (a deordering of it); every other plan "
                        "stays in the search behind them. none: the estimate alone."),
-       ks::int_option("guide-expansions", 200000,
+       ks::int_option("guide-expansions", 1000000,
                       "States the guide's search may expand before the strategy goes on "
                       "without a guide.",
                       0, 100000000),

@@ -69,9 +69,10 @@
 // Limits: the plan space of a PDDL problem is infinite (reduce new can
 // always add a step), so on a problem that is solvable under the delete
 // relaxation but not really, the search ends only with a budget. The
-// guide's search runs inside one call of the strategy: the control loop's
-// time limit is checked only once it returns, which `guide-expansions`
-// bounds.
+// guide's search runs inside one call of the strategy, bounded by
+// `guide-expansions` and by the run's deadline (Strategy::begin_run), so a
+// time limit holds; a guide search cut short by it is not tried again in a
+// later run on the same CWD.
 
 #include "knowledge_sources/plugin_api.h"
 

@@ -402,7 +402,8 @@ struct Pass {
 // priority; the preferred one gets 1000 turns whenever the best h improves
 // (LAMA's boosting).
 Pass search_pass(const GroundTask& ground_task, std::span<const std::uint32_t> start,
-                 std::uint64_t weight, std::size_t max_expansions, std::uint32_t bound) {
+                 std::uint64_t weight, std::size_t max_expansions, std::uint32_t bound,
+                 const ForwardSearchLimits& limits) {
   Pass result;
   StateRegistry registry(ground_task.atom_count);
   {
@@ -466,7 +467,8 @@ Pass search_pass(const GroundTask& ground_task, std::span<const std::uint32_t> s
     }
     if (is_goal(ground_task, registry.state(id)))
       return finish(ForwardSearchResult::Outcome::kFound, id);
-    if (result.expansions >= max_expansions) return finish(ForwardSearchResult::Outcome::kLimit, 0);
+    if (result.expansions >= max_expansions || limits.past_deadline(result.expansions))
+      return finish(ForwardSearchResult::Outcome::kLimit, 0);
     expand(id);
   }
   return finish(ForwardSearchResult::Outcome::kExhausted, 0);
@@ -536,7 +538,7 @@ ForwardSearchResult forward_search(const bb::PlanningTask& task,
   // A first plan greedily, then shorter ones by weighted passes with
   // falling weights (LAMA's restarts), each cut at the best length so far
   // and all within the improvement budget; then action elimination.
-  Pass first = search_pass(ground_task, start, 0, limits.max_expansions, 0);
+  Pass first = search_pass(ground_task, start, 0, limits.max_expansions, 0, limits);
   result.expansions = first.expansions;
   result.outcome = first.outcome;
   if (first.outcome != ForwardSearchResult::Outcome::kFound) return result;
@@ -545,7 +547,7 @@ ForwardSearchResult forward_search(const bb::PlanningTask& task,
   for (const std::uint64_t weight : {5, 3, 2, 1}) {
     if (improvement_left == 0 || best.empty()) break;
     Pass pass = search_pass(ground_task, start, weight, improvement_left,
-                            static_cast<std::uint32_t>(best.size()));
+                            static_cast<std::uint32_t>(best.size()), limits);
     improvement_left -= std::min(improvement_left, pass.expansions);
     result.expansions += pass.expansions;
     if (pass.outcome == ForwardSearchResult::Outcome::kFound) {

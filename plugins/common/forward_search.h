@@ -26,6 +26,7 @@
 // state space is exhausted (kExhausted) or the expansion limit is reached
 // (kLimit). Single-threaded; it reads only the task and its arguments.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -56,6 +57,21 @@ struct ForwardSearchLimits {
   // States the passes after the first plan may expand, together, looking
   // for a shorter one (0: keep the first plan, after action elimination).
   std::size_t improvement_expansions = 20000;
+  // Wall-clock time by which to stop (kLimit, or the best plan so far);
+  // checked every few hundred expansions.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+
+  // Limits on expansions alone.
+  static ForwardSearchLimits at_most(std::size_t expansions, std::size_t improvement = 20000) {
+    ForwardSearchLimits limits;
+    limits.max_expansions = expansions;
+    limits.improvement_expansions = improvement;
+    return limits;
+  }
+
+  bool past_deadline(std::size_t expansions) const {
+    return deadline && expansions % 256 == 0 && std::chrono::steady_clock::now() >= *deadline;
+  }
 };
 
 struct ForwardSearchResult {

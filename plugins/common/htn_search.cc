@@ -648,7 +648,7 @@ HtnSearchResult HtnSearch::run() {
 
   std::vector<std::uint32_t> predecessors;
   while (queued_ > 0) {
-    if (result.expansions >= limits_.max_expansions) {
+    if (result.expansions >= limits_.max_expansions || limits_.past_deadline(result.expansions)) {
       result.outcome = ForwardSearchResult::Outcome::kLimit;
       return result;
     }
@@ -801,6 +801,7 @@ HtnSearchResult htn_search(const bb::PlanningTask& task, std::span<const bb::Gro
     restricted = search.restricted();
   }
   if (result.outcome == ForwardSearchResult::Outcome::kFound || !restricted) return result;
+  if (limits.deadline && std::chrono::steady_clock::now() >= *limits.deadline) return result;
   ForwardSearchLimits rest = limits;
   rest.max_expansions = limits.max_expansions - std::min(limits.max_expansions, result.expansions);
   const std::size_t spent = result.expansions;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "knowledge_sources/guard.h"
+#include "knowledge_sources/plugin_api.h"
 #include "tests/knowledge_sources/test_support.h"
 
 namespace ipem::knowledge_sources {
@@ -112,7 +113,8 @@ TEST(PluginLoader, EveryRefusalHasItsReason) {
       {"registers_nothing.so",
        "ERROR plugin 'ipem-test-empty' registered no knowledge source and no strategy"},
       {"wrong_version.so",
-       "ERROR built for plugin API version 99, but this ipem implements version 2"},
+       "ERROR built for plugin API version 99, but this ipem implements version " +
+           std::to_string(kPluginApiVersion)},
   };
   EXPECT_EQ(summary(results), expected);
   EXPECT_TRUE(registry.plugins().empty());
@@ -121,7 +123,8 @@ TEST(PluginLoader, EveryRefusalHasItsReason) {
   const auto& error = std::get<LoadError>(results[6]);
   EXPECT_EQ(error.message(), absolute_file("bad", "wrong_version").string() +
                                  ": built for plugin API version 99, but this ipem implements "
-                                 "version 2");
+                                 "version " +
+                                 std::to_string(kPluginApiVersion));
 }
 
 TEST(PluginLoader, BadFilesDoNotStopTheOthers) {

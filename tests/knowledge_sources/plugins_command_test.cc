@@ -8,6 +8,7 @@
 
 #include "tests/support/run_ipem.h"
 
+#include "knowledge_sources/plugin_api.h"
 #include "tests/knowledge_sources/test_support.h"
 
 namespace ipem::knowledge_sources {
@@ -83,7 +84,8 @@ TEST(PluginsCommand, RefusedFilesGoToStderrWithStatusTwo) {
   EXPECT_NE(run.out.find(", 7 refused\n"), std::string::npos) << run.out;
   for (const std::string& line :
        {absolute_file("bad", "wrong_version") +
-            ": built for plugin API version 99, but this ipem implements version 2\n",
+            ": built for plugin API version 99, but this ipem implements version " +
+            std::to_string(ipem::knowledge_sources::kPluginApiVersion) + "\n",
         absolute_file("bad", "no_entry") +
             ": does not export the entry point 'ipem_plugin_info' (see IPEM_PLUGIN in "
             "knowledge_sources/plugin_api.h)\n",

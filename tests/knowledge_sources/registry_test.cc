@@ -163,9 +163,11 @@ TEST(Registry, StaticPluginMetadata) {
 TEST(Registry, RefusesMalformedPluginInfo) {
   Registry registry;
   EXPECT_EQ(registration_error(registry, {kPluginApiVersion + 1, "x", "1", &register_live_steps}),
-            "built for plugin API version 3, but this ipem implements version 2");
+            "built for plugin API version " + std::to_string(kPluginApiVersion + 1) +
+                ", but this ipem implements version " + std::to_string(kPluginApiVersion));
   EXPECT_EQ(registration_error(registry, {0, nullptr, nullptr, nullptr}),
-            "built for plugin API version 0, but this ipem implements version 2");
+            "built for plugin API version 0, but this ipem implements version " +
+                std::to_string(kPluginApiVersion));
   EXPECT_EQ(registration_error(registry, plugin(nullptr, &register_live_steps)),
             "the plugin has no name (PluginInfo::name is null or empty)");
   EXPECT_EQ(registration_error(registry, plugin("", &register_live_steps)),

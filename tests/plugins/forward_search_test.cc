@@ -260,12 +260,12 @@ TEST(ForwardSearch, MixesPositiveAndNegativeGoals) {
 TEST(ForwardSearch, StopsAtTheExpansionLimit) {
   const bb::PlanningTask task = read_example("blocks/domain.pddl", "blocks/sussman.pddl");
   const ForwardSearchResult one =
-      search(task, task.problem.init, problem_goals(task), ForwardSearchLimits{1});
+      search(task, task.problem.init, problem_goals(task), ForwardSearchLimits::at_most(1));
   EXPECT_EQ(one.outcome, Outcome::kLimit);
   EXPECT_EQ(one.expansions, 1U);
   EXPECT_TRUE(one.plan.empty());
   const ForwardSearchResult none =
-      search(task, task.problem.init, problem_goals(task), ForwardSearchLimits{0});
+      search(task, task.problem.init, problem_goals(task), ForwardSearchLimits::at_most(0));
   EXPECT_EQ(none.outcome, Outcome::kLimit);
   EXPECT_EQ(none.expansions, 0U);
 }

@@ -310,7 +310,7 @@ TEST(HtnSearch, StopsAtTheExpansionLimit) {
   const bb::PlanningTask task =
       read_example("transport/domain.hddl", "transport/two-packages.hddl");
   const HtnSearchResult result =
-      common::htn_search(task, task.problem.init, {}, ForwardSearchLimits{1, 0});
+      common::htn_search(task, task.problem.init, {}, ForwardSearchLimits::at_most(1, 0));
   EXPECT_EQ(result.outcome, Outcome::kLimit);
   EXPECT_LE(result.expansions, 1U);
   EXPECT_TRUE(result.sequence.empty());

@@ -96,7 +96,8 @@ TEST_F(GuideSussman, TheGuideIsSearchedFromTheCwd) {
 TEST(Guide, NoGuideWithoutRoomToSearch) {
   const bb::PlanningTask blocks = read_example("blocks/domain.pddl", "blocks/sussman.pddl");
   const bb::Plan plan{blocks};
-  EXPECT_FALSE(best_first::make_plan_guide(plan, common::ForwardSearchLimits{0, 0}).has_value());
+  EXPECT_FALSE(
+      best_first::make_plan_guide(plan, common::ForwardSearchLimits::at_most(0, 0)).has_value());
 }
 
 // On an HTN problem the guide is a decomposition: the initial network

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -376,6 +377,37 @@ class ThrowingStrategy final : public ks::Strategy {
     throw std::runtime_error("no preference today");
   }
 };
+
+// Depth-first over the flaws in key order; notes the deadline of each run.
+class DeadlineRecorder final : public ks::Strategy {
+ public:
+  ks::SearchSettings search_settings() const override { return {}; }
+  void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const override {
+    deadlines.push_back(deadline);
+  }
+  bool prefer(const bb::Plan&, const ks::AgendaEntry& a, const ks::AgendaEntry& b) const override {
+    return a.flaw() < b.flaw();
+  }
+  mutable std::vector<std::optional<std::chrono::steady_clock::time_point>> deadlines;
+};
+
+TEST(Scheduler, EveryRunTellsTheStrategyItsDeadline) {
+  PlannerRun run = PlannerRun::example_run("blocks/domain.pddl", "blocks/sussman.pddl");
+  const auto recorder = std::make_shared<DeadlineRecorder>();
+  run.start("recorder", {}, 2, {}, ks::OnPluginFailure::kStop, recorder);
+  Budget one;
+  one.cycles = 1;
+  run.finish(one);  // no time limit
+  Budget timed = generous();
+  timed.time = std::chrono::seconds(30);
+  const auto before = std::chrono::steady_clock::now();
+  run.finish(timed);
+  ASSERT_EQ(recorder->deadlines.size(), 2u);
+  EXPECT_FALSE(recorder->deadlines[0].has_value());
+  ASSERT_TRUE(recorder->deadlines[1].has_value());
+  EXPECT_GE(*recorder->deadlines[1], before + std::chrono::seconds(30));
+  EXPECT_LE(*recorder->deadlines[1], std::chrono::steady_clock::now() + std::chrono::seconds(30));
+}
 
 TEST(Scheduler, AThrowingStrategyStopsTheRunWithItsMessage) {
   PlannerRun run = PlannerRun::example_run("blocks/domain.pddl", "blocks/sussman.pddl");
