@@ -14,6 +14,7 @@
 #include "plugins/common/forward_search.h"
 #include "plugins/common/grounding.h"
 #include "plugins/common/method_preconditions.h"
+#include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -26,13 +27,6 @@ using common::GroundStep;
 using Outcome = ForwardSearchResult::Outcome;
 using State = std::set<bb::GroundAtom>;
 
-bb::GroundAtom atom(const bb::PlanningTask& task, const std::string& predicate_name,
-                    const std::vector<std::string>& args) {
-  bb::GroundAtom result{predicate(task, predicate_name), {}};
-  for (const std::string& arg : args) result.args.push_back(object(task, arg));
-  return result;
-}
-
 GroundGoal holds(const bb::PlanningTask& task, const std::string& predicate_name,
                  const std::vector<std::string>& args) {
   return GroundGoal{atom(task, predicate_name, args), true};
@@ -40,26 +34,6 @@ GroundGoal holds(const bb::PlanningTask& task, const std::string& predicate_name
 GroundGoal fails(const bb::PlanningTask& task, const std::string& predicate_name,
                  const std::vector<std::string>& args) {
   return GroundGoal{atom(task, predicate_name, args), false};
-}
-
-// The problem's :goal, whose terms are constants.
-std::vector<GroundGoal> problem_goals(const bb::PlanningTask& task) {
-  std::vector<GroundGoal> goals;
-  for (const bb::Literal& literal : task.problem.goal.literals) {
-    GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
-    for (const bb::Term& term : literal.atom.args) goal.atom.args.push_back(term.index);
-    goals.push_back(goal);
-  }
-  return goals;
-}
-
-bb::ObjectId value(const bb::Term& term, const std::vector<bb::ObjectId>& binding) {
-  return term.is_constant() ? term.index : binding.at(term.index);
-}
-bb::GroundAtom ground(const bb::Atom& atom, const std::vector<bb::ObjectId>& binding) {
-  bb::GroundAtom out{atom.predicate, {}};
-  for (const bb::Term& term : atom.args) out.args.push_back(value(term, binding));
-  return out;
 }
 
 // Replays `plan` from `start`: each step is a real action, its binding fits

@@ -14,6 +14,7 @@
 #include "plugins/common/relaxed_plan.h"
 #include "plugins/common/task_costs.h"
 #include "plugins/reduce/reachability.h"
+#include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -22,13 +23,6 @@ namespace {
 using common::kInfiniteCost;
 using common::RelaxedCosts;
 using common::TaskDecompositionCosts;
-
-bb::GroundAtom atom(const bb::PlanningTask& task, const std::string& predicate_name,
-                    const std::vector<std::string>& args) {
-  bb::GroundAtom result{predicate(task, predicate_name), {}};
-  for (const std::string& arg : args) result.args.push_back(object(task, arg));
-  return result;
-}
 
 // The specification of RelaxedCosts::estimate for a positive literal,
 // evaluated the slow way: every grounding the bindings still allow, with

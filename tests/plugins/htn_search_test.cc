@@ -17,6 +17,7 @@
 
 #include "plugins/common/htn_search.h"
 #include "plugins/common/method_preconditions.h"
+#include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -30,35 +31,11 @@ using common::kNoNode;
 using Outcome = common::ForwardSearchResult::Outcome;
 using State = std::set<bb::GroundAtom>;
 
-bb::GroundAtom atom(const bb::PlanningTask& task, const std::string& predicate_name,
-                    const std::vector<std::string>& args) {
-  bb::GroundAtom result{predicate(task, predicate_name), {}};
-  for (const std::string& arg : args) result.args.push_back(object(task, arg));
-  return result;
-}
-
-std::vector<GroundGoal> problem_goals(const bb::PlanningTask& task) {
-  std::vector<GroundGoal> goals;
-  if (!task.problem.has_goal) return goals;
-  for (const bb::Literal& literal : task.problem.goal.literals) {
-    GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
-    for (const bb::Term& term : literal.atom.args) goal.atom.args.push_back(term.index);
-    goals.push_back(goal);
-  }
-  return goals;
-}
-
-bb::ObjectId value(const bb::Term& term, const std::vector<bb::ObjectId>& binding) {
-  return term.is_constant() ? term.index : binding.at(term.index);
-}
 std::vector<bb::ObjectId> values(const std::vector<bb::Term>& terms,
                                  const std::vector<bb::ObjectId>& binding) {
   std::vector<bb::ObjectId> out;
   for (const bb::Term& term : terms) out.push_back(value(term, binding));
   return out;
-}
-bb::GroundAtom ground(const bb::Atom& atom, const std::vector<bb::ObjectId>& binding) {
-  return bb::GroundAtom{atom.predicate, values(atom.args, binding)};
 }
 bool fits_all(const bb::PlanningTask& task, const std::vector<bb::ObjectId>& objects,
               const std::vector<bb::Parameter>& parameters) {
