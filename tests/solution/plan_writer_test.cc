@@ -2,6 +2,9 @@
 // back gives the same SolutionPlan for every example plan and domain.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <ostream>
+
 #include "blackboard/solution/plan_writer.h"
 #include "tests/solution/solution_test_support.h"
 
@@ -40,6 +43,9 @@ struct Example {
   std::string plan;
 };
 
+// What gtest prints for a parameter (in test lists, ctest's names).
+void PrintTo(const Example& example, std::ostream* out) { *out << example.plan; }
+
 class PlanRoundTrip : public ::testing::TestWithParam<Example> {};
 
 TEST_P(PlanRoundTrip, ReadingWrittenTextGivesThePlanBack) {
@@ -63,7 +69,14 @@ INSTANTIATE_TEST_SUITE_P(
                 "transport/two-packages-top.plan"},
         Example{"transport/domain.hddl", "transport/two-packages.hddl",
                 "transport/two-packages-unordered.plan"},
-        Example{"dinner/domain.hddl", "dinner/sandy.hddl", "dinner/sandy.plan"}));
+        Example{"dinner/domain.hddl", "dinner/sandy.hddl", "dinner/sandy.plan"}),
+    // Test names from the plan file: "blocks/sussman.plan" -> blocks_sussman.
+    [](const ::testing::TestParamInfo<Example>& info) {
+      std::string name = info.param.plan.substr(0, info.param.plan.rfind('.'));
+      for (char& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      return name;
+    });
 
 // Plans built in memory with every action, task and method of each example
 // domain, so the writer's names are checked for all of them.
