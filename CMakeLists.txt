@@ -54,6 +54,7 @@ add_subdirectory(knowledge_sources)
 add_subdirectory(plugins)
 add_subdirectory(scheduler)
 add_subdirectory(apps)
+add_subdirectory(sim)
 
 if(IPEM_BUILD_TESTS)
   enable_testing()
