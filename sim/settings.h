@@ -30,8 +30,8 @@ struct ActionSettings {
   std::optional<Time> timeout;
   // Ivar parameter index -> the object the world reveals for it (the dinner
   // domain's `ask`: what Sandy likes). An Ivar the executive leaves unbound
-  // needs an entry; when it has one, whatever the executive passed for that
-  // parameter is taken as a placeholder and replaced.
+  // needs an entry; when it has one, the world's value wins over whatever the
+  // executive guessed for that parameter (what Sandy likes is up to Sandy).
   std::map<std::uint32_t, blackboard::ObjectId> sensed;
 };
 

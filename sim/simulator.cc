@@ -89,7 +89,7 @@ std::optional<std::string> Simulator::bind(const GroundAction& action,
         "parameter ?" + task_.domain.symbols.name(schema.parameters[i].name) + " of (" + name + ")";
     auto sensed = behaviour.sensed.find(i);
     if (sensed != behaviour.sensed.end()) {
-      args[i] = sensed->second;  // the world's answer replaces any placeholder
+      args[i] = sensed->second;  // the world's answer wins over the executive's guess
       continue;
     }
     if (!action.args[i]) {

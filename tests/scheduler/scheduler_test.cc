@@ -418,6 +418,31 @@ TEST(Scheduler, AThrowingStrategyStopsTheRunWithItsMessage) {
   EXPECT_EQ(out.message, "plugin 'test', strategy 'thrower', prefer: no preference today");
 }
 
+// A strategy whose begin_run throws: the run stops before any cycle, with
+// the plan untouched and the message naming the plugin and the call.
+class ThrowingAtStart final : public ks::Strategy {
+ public:
+  ks::SearchSettings search_settings() const override { return {}; }
+  void begin_run(std::optional<std::chrono::steady_clock::time_point>) const override {
+    throw std::runtime_error("no clock here");
+  }
+  bool prefer(const bb::Plan&, const ks::AgendaEntry& a, const ks::AgendaEntry& b) const override {
+    return a.flaw() < b.flaw();
+  }
+};
+
+TEST(Scheduler, AStrategyThrowingAtTheStartOfARunStopsItBeforeAnyCycle) {
+  PlannerRun run = PlannerRun::example_run("blocks/domain.pddl", "blocks/sussman.pddl");
+  const std::string before = run.plan().dump();
+  run.start("starter", {}, 2, {}, ks::OnPluginFailure::kSkipFix,
+            std::make_shared<ThrowingAtStart>());
+  const Outcome out = run.finish(generous());
+  EXPECT_EQ(out.status, RunStatus::kStopped);
+  EXPECT_EQ(out.message, "plugin 'test', strategy 'starter', begin_run: no clock here");
+  EXPECT_EQ(out.statistics.cycles, 0u);
+  EXPECT_EQ(out.dump, before);
+}
+
 TEST(Scheduler, AThrowingKnowledgeSourceStopsOrIsSkippedByPolicy) {
   {
     PlannerRun run = PlannerRun::example_run("blocks/domain.pddl", "blocks/sussman.pddl");

@@ -15,11 +15,8 @@ namespace {
 using namespace ipem::sim::testing;
 using Strings = std::vector<std::string>;
 
-class EventsTest : public ::testing::Test {
+class EventsTest : public Figure1Test {
  protected:
-  bb::PlanningTask task_ = example("blocks/domain.pddl", "blocks/figure1.pddl");
-  bb::ActionId move_ = action(task_, "move");
-
   // Paper 4: the baby moves d from t3 to r1, later a from b to u2.
   ScheduledEvent baby_moves(Time at, const char* b, const char* from, const char* to) {
     return {at,

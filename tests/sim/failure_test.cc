@@ -15,14 +15,7 @@ using Strings = std::vector<std::string>;
 using Mode = FailureRule::Mode;
 using Indices = std::vector<std::uint32_t>;
 
-class FailureTest : public ::testing::Test {
- protected:
-  bb::PlanningTask task_ = example("blocks/domain.pddl", "blocks/figure1.pddl");
-  bb::ActionId move_ = action(task_, "move");
-  GroundAction move(const char* b, const char* from, const char* to) {
-    return ground_action(task_, "move", {b, from, to});
-  }
-};
+using FailureTest = Figure1Test;
 
 TEST_F(FailureTest, NothingOnTheNthOccurrenceOnly) {
   SimulationSettings settings;

@@ -139,6 +139,16 @@ inline World replay(const bb::PlanningTask& task, const std::vector<Observation>
   return world;
 }
 
+// The paper's Figure 1 blocks world, which most simulator tests run on.
+class Figure1Test : public ::testing::Test {
+ protected:
+  bb::PlanningTask task_ = example("blocks/domain.pddl", "blocks/figure1.pddl");
+  bb::ActionId move_ = action(task_, "move");
+  GroundAction move(const char* b, const char* from, const char* to) {
+    return ground_action(task_, "move", {b, from, to});
+  }
+};
+
 inline void append(std::vector<Observation>& to, std::vector<Observation> more) {
   to.insert(to.end(), more.begin(), more.end());
 }

@@ -16,14 +16,7 @@ namespace {
 using namespace ipem::sim::testing;
 using Strings = std::vector<std::string>;
 
-class BlocksSimulatorTest : public ::testing::Test {
- protected:
-  bb::PlanningTask task_ = example("blocks/domain.pddl", "blocks/figure1.pddl");
-  bb::ActionId move_ = action(task_, "move");
-  GroundAction move(const char* b, const char* from, const char* to) {
-    return ground_action(task_, "move", {b, from, to});
-  }
-};
+using BlocksSimulatorTest = Figure1Test;
 
 TEST_F(BlocksSimulatorTest, EffectsLandAtTheirDelaysAndTheActionFinishesAtItsDuration) {
   SimulationSettings settings;
@@ -189,7 +182,7 @@ TEST_F(DinnerSimulatorTest, SensingRevealsTheConfiguredValueAndTheEffectsUseIt) 
             (std::vector<bb::ObjectId>{object(task_, "sandy"), object(task_, "pizza")}));
 }
 
-TEST_F(DinnerSimulatorTest, ABoundIvarIsAPlaceholderTheWorldOverrides) {
+TEST_F(DinnerSimulatorTest, TheWorldsValueWinsOverAGuessedIvar) {
   SimulationSettings settings;
   settings.actions[ask_].sensed = {{1, object(task_, "sushi")}};
   Simulator sim(task_, settings);
