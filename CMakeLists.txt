@@ -24,6 +24,7 @@ find_package(Boost 1.74 REQUIRED)  # Graph and DLL are header-only here
 find_package(TBB REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)  # line-JSON traces and the process effector
 
 # Warnings and sanitizers for the project's own targets only.
 add_library(ipem_options INTERFACE)

@@ -14,6 +14,7 @@ packages=(
   libboost-graph-dev
   libtbb-dev        # oneTBB
   libspdlog-dev     # pulls libfmt-dev
+  nlohmann-json3-dev  # JSON lines: run traces, the external-process effector
   libgtest-dev
   libgmock-dev
   libbenchmark-dev  # Google Benchmark, for bench/

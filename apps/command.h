@@ -42,7 +42,10 @@ struct Command {
 
 // The commands, one factory each (check_command.cc, ...).
 Command check_command();
+Command demo_command();
 Command plan_command();
+Command replay_command();
+Command run_command();
 Command plugins_command();
 Command validate_command();
 

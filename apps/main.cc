@@ -22,8 +22,11 @@ int run_help(const std::vector<std::string>& args, CommandIo io);
 const std::vector<Command>& command_table() {
   static const std::vector<Command> table = {
       check_command(),
+      demo_command(),
       plan_command(),
       plugins_command(),
+      replay_command(),
+      run_command(),
       validate_command(),
       Command{"help", "List the commands, or show the help of one", "ipem help [COMMAND]",
               "Without argument, lists the commands; with one, prints its usage and help.\n",

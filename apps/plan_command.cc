@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "apps/planner.h"
 #include "blackboard/pddl/reader.h"
@@ -40,45 +41,6 @@ struct PlanArguments {
   scheduler::Budget budget;
 };
 
-double parse_number(const std::string& option, const std::string& text, double minimum,
-                    double maximum = std::numeric_limits<double>::max()) {
-  double value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, error] = std::from_chars(text.data(), end, value);
-  if (error != std::errc() || ptr != end || !std::isfinite(value) || value < minimum ||
-      value > maximum) {
-    std::ostringstream bounds;
-    bounds << std::setprecision(15);
-    if (maximum < std::numeric_limits<double>::max())
-      bounds << "from " << minimum << " to " << maximum;
-    else
-      bounds << "of at least " << minimum;
-    throw UsageError(option + " needs a number " + bounds.str() + ", not '" + text + "'");
-  }
-  return value;
-}
-
-// A whole number in [minimum, maximum]: converting a double instead would
-// truncate "1.5" and overflow (undefined behaviour) on "1e30".
-std::uint64_t parse_count(const std::string& option, const std::string& text, std::uint64_t minimum,
-                          std::uint64_t maximum) {
-  std::uint64_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, error] = std::from_chars(text.data(), end, value);
-  if (error != std::errc() || ptr != end || value < minimum || value > maximum)
-    throw UsageError(option + " needs a whole number from " + std::to_string(minimum) + " to " +
-                     std::to_string(maximum) + ", not '" + text + "'");
-  return value;
-}
-
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 PlanArguments parse_arguments(const std::vector<std::string>& args) {
   PlanArguments parsed;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -98,34 +60,7 @@ PlanArguments parse_arguments(const std::vector<std::string>& args) {
     };
     if (name == "-o" || name == "--output") {
       parsed.output = take();
-    } else if (name == "--strategy") {
-      parsed.config.strategy = take();
-    } else if (name == "--strategy-option") {
-      parsed.config.strategy_settings.push_back(take());
-    } else if (name == "--ks-option") {
-      parsed.config.source_settings.push_back(take());
-    } else if (name == "--knowledge-sources") {
-      parsed.config.knowledge_sources = split_list(take());
-    } else if (name == "--plugins") {
-      parsed.config.plugin_dirs.emplace_back(take());
-    } else if (name == "--threads") {
-      parsed.config.threads = static_cast<int>(parse_count(
-          name, take(), 1, static_cast<std::uint64_t>(std::numeric_limits<int>::max())));
-    } else if (name == "--time-limit") {
-      parsed.budget.time = std::chrono::duration<double>(parse_number(name, take(), 0));
-    } else if (name == "--step-limit") {
-      parsed.budget.cycles =
-          parse_count(name, take(), 0, std::numeric_limits<std::uint64_t>::max());
-    } else if (name == "--memory-limit") {
-      constexpr double kMaxMebibytes = 1024.0 * 1024.0 * 1024.0 * 1024.0;  // 2^40 MiB
-      parsed.budget.memory_bytes =
-          static_cast<std::uint64_t>(parse_number(name, take(), 1, kMaxMebibytes) * 1024 * 1024);
-    } else if (name == "--on-plugin-failure") {
-      const std::string policy = take();
-      const auto parsed_policy = ks::parse_on_plugin_failure(policy);
-      if (!parsed_policy)
-        throw UsageError("--on-plugin-failure takes 'skip-fix' or 'stop', not '" + policy + "'");
-      parsed.config.on_plugin_failure = *parsed_policy;
+    } else if (parse_planner_option(name, take, parsed.config, parsed.budget)) {
     } else if (name == "--allow-domain-mismatch" && !has_value) {
       parsed.read_options.allow_domain_mismatch = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -266,9 +201,8 @@ int run_plan(const std::vector<std::string>& args, CommandIo io) {
 }  // namespace
 
 Command plan_command() {
-  return Command{
-      "plan", "Find a plan for a problem and print it in the IPC format",
-      "ipem plan DOMAIN PROBLEM [-o FILE] [--strategy NAME] [options]",
+  // Built once: Command keeps a view of it.
+  static const std::string help =
       "Plans with every knowledge source found on the plugin search path (see 'ipem\n"
       "plugins') under the chosen strategy, and prints the plan: for PDDL one\n"
       "'(action arg ...)' per line; for HDDL the IPC 2020 format with the decomposition\n"
@@ -278,22 +212,11 @@ Command plan_command() {
       "budget ran out (the 'status:' line says which); 2 on bad input or a failing plugin.\n"
       "\n"
       "Options:\n"
-      "  -o, --output FILE          write the plan to FILE instead of stdout\n"
-      "  --strategy NAME            the strategy (default best-first; 'ipem' is the paper's)\n"
-      "  --strategy-option K=V      an option of the strategy; repeatable\n"
-      "  --ks-option SOURCE.K=V     an option of a knowledge source; repeatable; wins over\n"
-      "                             what the strategy sets\n"
-      "  --knowledge-sources A,B    run only these knowledge sources\n"
-      "  --threads N                threads for flaw detection (default 2); the result does\n"
-      "                             not depend on it\n"
-      "  --time-limit SECONDS       stop searching after this wall-clock time\n"
-      "  --step-limit N             stop after N control-loop cycles\n"
-      "  --memory-limit MIB         stop when the resident set exceeds MIB mebibytes\n"
-      "  --on-plugin-failure P      'stop' (default) or 'skip-fix': what a throwing plugin\n"
-      "                             call does to the run\n"
-      "  --plugins DIR              also load plugins from DIR; repeatable\n"
-      "  --allow-domain-mismatch    accept a problem naming another domain (a warning)\n",
-      &run_plan};
+      "  -o, --output FILE          write the plan to FILE instead of stdout\n" +
+      std::string(kPlannerOptionsHelp) +
+      "  --allow-domain-mismatch    accept a problem naming another domain (a warning)\n";
+  return Command{"plan", "Find a plan for a problem and print it in the IPC format",
+                 "ipem plan DOMAIN PROBLEM [-o FILE] [--strategy NAME] [options]", help, &run_plan};
 }
 
 }  // namespace ipem::apps

@@ -9,6 +9,7 @@
 
 #include "blackboard/solution/extract.h"
 #include "blackboard/solution/validator.h"
+#include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
 
 namespace ipem::apps {
@@ -46,39 +47,106 @@ std::string names_of(const ks::Registry& registry, bool strategies) {
   return out.empty() ? "none" : out;
 }
 
+// The sources to run: those named, or every one found (for planning, all
+// but the executing ones).
+std::vector<std::uint32_t> chosen_sources(const ks::Registry& registry, const PlannerConfig& config,
+                                          Purpose purpose) {
+  std::vector<std::uint32_t> chosen;
+  if (config.knowledge_sources.empty()) {
+    for (std::uint32_t i = 0; i < registry.knowledge_sources().size(); ++i)
+      if (purpose == Purpose::kExecution ||
+          !plugins::common::is_execution_class(registry.knowledge_sources()[i].info.flaw_class))
+        chosen.push_back(i);
+  } else {
+    for (const std::string& name : config.knowledge_sources) {
+      const auto index = registry.find_knowledge_source(name);
+      if (!index)
+        throw SetupError("unknown knowledge source '" + name +
+                         "' (found: " + names_of(registry, false) + ")");
+      if (std::find(chosen.begin(), chosen.end(), *index) == chosen.end()) chosen.push_back(*index);
+    }
+  }
+  if (chosen.empty()) throw SetupError("no knowledge source was found on the plugin search path");
+  return chosen;
+}
+
+std::vector<ks::GuardedKnowledgeSource> configure_sources(
+    const ks::Registry& registry, const PlannerConfig& config,
+    const std::vector<std::string>& required_settings, Purpose purpose) {
+  // Per source, option name -> "name=value"; the user's settings replace the
+  // strategy's (OptionValues refuses an option given twice).
+  std::map<std::string, std::map<std::string, std::string>> settings;
+  for (const std::string& setting : required_settings) {
+    SourceSetting s = split_source_setting(setting);
+    settings[s.source][option_name(s.option)] = s.option;
+  }
+  for (const std::string& setting : config.source_settings) {
+    SourceSetting s = split_source_setting(setting);
+    if (!registry.find_knowledge_source(s.source))
+      throw SetupError("--ks-option '" + setting + "': unknown knowledge source '" + s.source +
+                       "' (found: " + names_of(registry, false) + ")");
+    settings[s.source][option_name(s.option)] = s.option;
+  }
+
+  std::vector<ks::GuardedKnowledgeSource> sources;
+  for (std::uint32_t index : chosen_sources(registry, config, purpose)) {
+    const ks::KnowledgeSourceEntry& entry = registry.knowledge_sources()[index];
+    std::vector<std::string> own;
+    if (auto it = settings.find(entry.info.name); it != settings.end())
+      for (const auto& [name, option] : it->second) own.push_back(option);
+    try {
+      sources.push_back(ks::make_guarded_knowledge_source(registry, index, own));
+    } catch (const std::exception& e) {
+      throw SetupError(e.what());
+    }
+    if (auto logger = spdlog::get("ipem"))
+      logger->debug("knowledge source {} with {}", entry.info.name,
+                    own.empty() ? std::string("its defaults") : own.front());
+  }
+  return sources;
+}
+
 }  // namespace
 
-Planner::Planner(blackboard::PlanningTask& task, const PlannerConfig& config) : task_(&task) {
+Assembly assemble(blackboard::PlanningTask& task, const PlannerConfig& config, Purpose purpose) {
   if (config.threads < 1) throw SetupError("--threads must be at least 1");
-  ks::PluginLoader loader(registry_);
+  Assembly assembly;
+  assembly.registry = std::make_unique<ks::Registry>();
+  ks::Registry& registry = *assembly.registry;
+  ks::PluginLoader loader(registry);
   std::string refused;
   for (const ks::LoadResult& result : loader.load(ks::plugin_search_path(config.plugin_dirs)))
     if (const auto* error = std::get_if<ks::LoadError>(&result))
       refused += (refused.empty() ? "" : "\n") + error->message();
   if (!refused.empty()) throw SetupError("a plugin was refused:\n" + refused);
 
-  const std::optional<std::uint32_t> strategy_index = registry_.find_strategy(config.strategy);
+  const std::optional<std::uint32_t> strategy_index = registry.find_strategy(config.strategy);
   if (!strategy_index)
     throw SetupError("unknown strategy '" + config.strategy +
-                     "' (found: " + names_of(registry_, true) + ")");
-  const ks::StrategyEntry& strategy_entry = registry_.strategies()[*strategy_index];
+                     "' (found: " + names_of(registry, true) + ")");
+  const ks::StrategyEntry& strategy_entry = registry.strategies()[*strategy_index];
   std::shared_ptr<ks::Strategy> strategy;
   try {
-    strategy = registry_.create_strategy(*strategy_index, config.strategy_settings);
+    strategy = registry.create_strategy(*strategy_index, config.strategy_settings);
   } catch (const std::exception& e) {
     throw SetupError(e.what());
   }
-  strategy_name_ = strategy_entry.info.name;
   ks::SearchSettings settings;
   try {
     settings = strategy->search_settings();
   } catch (const std::exception& e) {
-    throw SetupError(registry_.describe(strategy_entry) + ", search_settings: " + e.what());
+    throw SetupError(registry.describe(strategy_entry) + ", search_settings: " + e.what());
   }
-
+  assembly.strategy = scheduler::StrategyHandle{strategy, strategy_entry.info.name,
+                                                registry.plugin_of(strategy_entry).name};
   plugins::common::prepare_hierarchical_task(task);
-  std::vector<ks::GuardedKnowledgeSource> sources =
-      configure_sources(config, settings.knowledge_source_settings);
+  assembly.sources =
+      configure_sources(registry, config, settings.knowledge_source_settings, purpose);
+  return assembly;
+}
+
+Planner::Planner(blackboard::PlanningTask& task, const PlannerConfig& config)
+    : task_(&task), assembly_(assemble(task, config, Purpose::kPlanning)) {
   try {
     plan_ = std::make_unique<blackboard::Plan>(task);
   } catch (const std::invalid_argument& e) {
@@ -103,60 +171,8 @@ Planner::Planner(blackboard::PlanningTask& task, const PlannerConfig& config) : 
       return false;
     }
   };
-  scheduler_ = std::make_unique<scheduler::Scheduler>(
-      *plan_, std::move(sources),
-      scheduler::StrategyHandle{strategy, strategy_entry.info.name,
-                                registry_.plugin_of(strategy_entry).name},
-      std::move(options));
-}
-
-std::vector<ks::GuardedKnowledgeSource> Planner::configure_sources(
-    const PlannerConfig& config, const std::vector<std::string>& required_settings) {
-  // Per source, option name -> "name=value"; the user's settings replace the
-  // strategy's (OptionValues refuses an option given twice).
-  std::map<std::string, std::map<std::string, std::string>> settings;
-  for (const std::string& setting : required_settings) {
-    SourceSetting s = split_source_setting(setting);
-    settings[s.source][option_name(s.option)] = s.option;
-  }
-  for (const std::string& setting : config.source_settings) {
-    SourceSetting s = split_source_setting(setting);
-    if (!registry_.find_knowledge_source(s.source))
-      throw SetupError("--ks-option '" + setting + "': unknown knowledge source '" + s.source +
-                       "' (found: " + names_of(registry_, false) + ")");
-    settings[s.source][option_name(s.option)] = s.option;
-  }
-
-  std::vector<std::uint32_t> chosen;
-  if (config.knowledge_sources.empty()) {
-    for (std::uint32_t i = 0; i < registry_.knowledge_sources().size(); ++i) chosen.push_back(i);
-  } else {
-    for (const std::string& name : config.knowledge_sources) {
-      const auto index = registry_.find_knowledge_source(name);
-      if (!index)
-        throw SetupError("unknown knowledge source '" + name +
-                         "' (found: " + names_of(registry_, false) + ")");
-      if (std::find(chosen.begin(), chosen.end(), *index) == chosen.end()) chosen.push_back(*index);
-    }
-  }
-  if (chosen.empty()) throw SetupError("no knowledge source was found on the plugin search path");
-
-  std::vector<ks::GuardedKnowledgeSource> sources;
-  for (std::uint32_t index : chosen) {
-    const ks::KnowledgeSourceEntry& entry = registry_.knowledge_sources()[index];
-    std::vector<std::string> own;
-    if (auto it = settings.find(entry.info.name); it != settings.end())
-      for (const auto& [name, option] : it->second) own.push_back(option);
-    try {
-      sources.push_back(ks::make_guarded_knowledge_source(registry_, index, own));
-    } catch (const std::exception& e) {
-      throw SetupError(e.what());
-    }
-    if (auto logger = spdlog::get("ipem"))
-      logger->debug("knowledge source {} with {}", entry.info.name,
-                    own.empty() ? std::string("its defaults") : own.front());
-  }
-  return sources;
+  scheduler_ = std::make_unique<scheduler::Scheduler>(*plan_, std::move(assembly_.sources),
+                                                      assembly_.strategy, std::move(options));
 }
 
 }  // namespace ipem::apps

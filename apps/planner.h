@@ -43,6 +43,23 @@ class SetupError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Which knowledge sources a run takes when the user names none: planning
+// leaves out those of the execution classes (common::is_execution_class:
+// without a world they have nothing to do, and executing must not start),
+// an executive takes them all.
+enum class Purpose : std::uint8_t { kPlanning, kExecution };
+
+// What `plan` and `run` both assemble: the registry with the plugins loaded
+// (it must outlive everything made from it), the strategy and the configured
+// knowledge sources. Prepares `task` (prepare_hierarchical_task). Throws
+// SetupError.
+struct Assembly {
+  std::unique_ptr<knowledge_sources::Registry> registry;
+  scheduler::StrategyHandle strategy;
+  std::vector<knowledge_sources::GuardedKnowledgeSource> sources;
+};
+Assembly assemble(blackboard::PlanningTask& task, const PlannerConfig& config, Purpose purpose);
+
 class Planner {
  public:
   // Loads the plugins and configures everything; `task` must not be read
@@ -59,15 +76,11 @@ class Planner {
   const std::optional<solution::SolutionPlan>& solution() const { return solution_; }
   // Why the last flawless plan was refused (extraction or validation).
   const std::string& last_rejection() const { return last_rejection_; }
-  const std::string& strategy_name() const { return strategy_name_; }
+  const std::string& strategy_name() const { return assembly_.strategy.name; }
 
  private:
-  std::vector<knowledge_sources::GuardedKnowledgeSource> configure_sources(
-      const PlannerConfig& config, const std::vector<std::string>& required_settings);
-
   blackboard::PlanningTask* task_;
-  knowledge_sources::Registry registry_;
-  std::string strategy_name_;
+  Assembly assembly_;
   std::unique_ptr<blackboard::Plan> plan_;
   std::unique_ptr<scheduler::Scheduler> scheduler_;
   std::optional<solution::SolutionPlan> solution_;

@@ -1,3 +1,17 @@
 # Benchmarks (Google Benchmark). Never run by the test suite.
 add_executable(blackboard_bench blackboard_bench.cc)
 target_link_libraries(blackboard_bench PRIVATE ipem_blackboard benchmark::benchmark)
+
+# Repair latency: a plan repaired after a world event against one made again
+# from scratch on the changed state (docs/performance.md, "Repair latency").
+# The real knowledge sources and strategies are linked statically, as the
+# scheduler tests do: apps::assemble, which loads the modules, lives in the
+# ipem executable's sources, not in a library.
+add_executable(repair_latency repair_latency.cc)
+target_link_libraries(repair_latency PRIVATE
+  ipem_scheduler ipem_pddl ipem_plugins_common
+  ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
+  ipem_plugin_excise_range_static ipem_plugin_execute_static ipem_plugin_excise_timed_out_static
+  ipem_plugin_extend_range_static ipem_plugin_excise_redundant_static
+  ipem_plugin_ipem_strategy_static ipem_plugin_best_first_static)
+target_compile_definitions(repair_latency PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

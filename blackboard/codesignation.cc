@@ -374,6 +374,21 @@ void Codesignation::rebuild() {
   }
 }
 
+bool Codesignation::settle_ivar(VarId v) {
+  if (!valid(v) || !own_ivar_[v]) return false;
+  const VarId root = find(v);
+  trail_.push_back(TrailRecord{Change::kSettleIvar, v, root, nodes_[root].data, 0});
+  own_ivar_[v] = false;
+  bool any = false;
+  VarId member = root;
+  do {
+    any = any || own_ivar_[member];
+    member = nodes_[member].next_member;
+  } while (member != root);
+  nodes_[root].data.has_ivar = any;
+  return true;
+}
+
 void Codesignation::undo_to(std::size_t mark) {
   while (trail_.size() > mark) {
     const TrailRecord record = trail_.back();
@@ -398,6 +413,10 @@ void Codesignation::undo_to(std::size_t mark) {
         separated_[record.child].pop_back();
         separated_[record.parent].pop_back();
         constraints_.pop_back();
+        break;
+      case Change::kSettleIvar:
+        own_ivar_[record.child] = true;
+        nodes_[record.parent].data = record.parent_data;
         break;
       case Change::kWithdraw:
         // Ascending former positions, so each insert lands where it was.

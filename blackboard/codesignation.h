@@ -121,6 +121,10 @@ class Codesignation {
   // Whether v itself was added as an Ivar.
   bool declared_ivar(VarId v) const { return v < own_ivar_.size() && own_ivar_[v]; }
   bool is_constant(VarId v) const { return v < object_count_; }
+  // The world answered the declared Ivar v: it is an ordinary variable
+  // from now on (its class may be bound to a constant). Undoable. False
+  // when v is not a declared Ivar still unsettled.
+  bool settle_ivar(VarId v);
   VarId find(VarId v) const;
   // The objects v may still denote, ascending: its constant if bound, else
   // the objects of its class's types whose own class is not separated from
@@ -166,7 +170,14 @@ class Codesignation {
     std::size_t position;
     Constraint constraint;
   };
-  enum class Change : std::uint8_t { kAddVariable, kNoMerge, kUnion, kSeparate, kWithdraw };
+  enum class Change : std::uint8_t {
+    kAddVariable,
+    kNoMerge,
+    kUnion,
+    kSeparate,
+    kWithdraw,
+    kSettleIvar,  // child: the Ivar; parent: its root; parent_data: before
+  };
   struct TrailRecord {
     Change change;
     VarId child = 0;        // kUnion: the root put under `parent`; kSeparate: a

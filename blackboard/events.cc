@@ -13,13 +13,13 @@ constexpr std::array<EventKind, kEventKindCount> kKinds = {
     EventKind::kOrderRemoved,      EventKind::kBindingAdded,   EventKind::kSeparationAdded,
     EventKind::kBindingsWithdrawn, EventKind::kRangeAdded,     EventKind::kRangeRemoved,
     EventKind::kCwdFactAdded,      EventKind::kCwdFactRemoved, EventKind::kStepStateChanged,
-    EventKind::kStepExpanded,      EventKind::kVariableAdded,
+    EventKind::kStepExpanded,      EventKind::kVariableAdded,  EventKind::kIvarSettled,
 };
 
 constexpr std::array<std::string_view, kEventKindCount> kNames = {
     "StepAdded",       "StepRemoved",       "OrderAdded",   "OrderRemoved",  "BindingAdded",
     "SeparationAdded", "BindingsWithdrawn", "RangeAdded",   "RangeRemoved",  "CwdFactAdded",
-    "CwdFactRemoved",  "StepStateChanged",  "StepExpanded", "VariableAdded",
+    "CwdFactRemoved",  "StepStateChanged",  "StepExpanded", "VariableAdded", "IvarSettled",
 };
 
 bool equal_folded(std::string_view a, std::string_view b) {
@@ -129,6 +129,7 @@ std::string describe_event(const Event& event) {
       text << ' ' << step_text(event.step) << " method " << event.method;
       break;
     case EventKind::kVariableAdded:
+    case EventKind::kIvarSettled:
       text << " node " << event.lhs;
       break;
   }

@@ -29,8 +29,9 @@ enum class EventKind : std::uint8_t {
   kStepStateChanged,
   kStepExpanded,
   kVariableAdded,
+  kIvarSettled,
 };
-inline constexpr std::size_t kEventKindCount = 14;
+inline constexpr std::size_t kEventKindCount = 15;
 
 // A set of event kinds, one bit per kind.
 using EventMask = std::uint32_t;
@@ -72,6 +73,7 @@ std::string describe_event_mask(EventMask mask);
 //   StepExpanded                    step (the compound), method; the children
 //                                   are Plan::children(step)
 //   VariableAdded                   lhs (the new node, of no step)
+//   IvarSettled                     lhs (the Ivar the world answered)
 // Unused fields keep their defaults, so events compare field by field.
 struct Event {
   EventKind kind = EventKind::kStepAdded;

@@ -32,18 +32,9 @@ Plan::Plan(const PlanningTask& task) : task_(&task), bindings_(task.domain, task
   begin_step.state = StepState::kExecuting;  // BEGIN counts as executed
   steps_.push_back(std::move(begin_step));
 
-  for (const Literal& goal : problem().goal.literals)
-    for (const Term& term : goal.atom.args)
-      if (!term.is_constant() || term.index >= problem().objects.size())
-        throw std::invalid_argument("a goal literal has an argument that is not an object");
-  for (const Equality& equality : problem().goal.equalities) {
-    if (!equality.lhs.is_constant() || !equality.rhs.is_constant())
-      throw std::invalid_argument("a goal equality has an argument that is not an object");
-    if ((equality.lhs.index == equality.rhs.index) != equality.equal)
-      throw std::invalid_argument("a goal equality between objects can never hold");
-  }
   StepRecord end_step;
   end_step.kind = StepKind::kEnd;
+  add_goal_variables(end_step);
   instantiate(end_step);
   steps_.push_back(std::move(end_step));
 
@@ -56,6 +47,43 @@ Plan::Plan(const PlanningTask& task) : task_(&task), bindings_(task.domain, task
   // The constructed plan is the base state: nothing before it can be undone.
   events_.clear();
   undo_.clear();
+}
+
+void Plan::add_goal_variables(StepRecord& end_step) {
+  const Problem& p = problem();
+  const auto valid_term = [&](const Term& term) {
+    return term.is_constant() ? term.index < p.objects.size()
+                              : term.index < p.goal_parameters.size();
+  };
+  for (const Literal& goal : p.goal.literals)
+    for (const Term& term : goal.atom.args)
+      if (!valid_term(term))
+        throw std::invalid_argument("a goal literal has an argument that is no object or variable");
+  for (const Equality& equality : p.goal.equalities) {
+    if (!valid_term(equality.lhs) || !valid_term(equality.rhs))
+      throw std::invalid_argument("a goal equality has an argument that is no object or variable");
+    if (equality.lhs.is_constant() && equality.rhs.is_constant() &&
+        (equality.lhs.index == equality.rhs.index) != equality.equal)
+      throw std::invalid_argument("a goal equality between objects can never hold");
+  }
+  // END's arguments are the goal's variables, as a step's are its schema's
+  // parameters; the goal's (in)equalities bind them for good (kNoOwner: END
+  // is never excised, so nothing may withdraw them).
+  for (std::uint32_t i = 0; i < p.goal_parameters.size(); ++i) {
+    const VarId node = bindings_.add_variable(p.goal_parameters[i].type);
+    variables_.push_back({&p.goal_parameters[i].type, kEndStep, i});
+    if (bindings_.domain_size(node) == 0)
+      throw std::invalid_argument("the type of goal variable ?" +
+                                  domain().symbols.name(p.goal_parameters[i].name) +
+                                  " fits no object");
+    end_step.args.push_back(node);
+  }
+  for (const Equality& equality : p.goal.equalities) {
+    if (equality.lhs.is_constant() && equality.rhs.is_constant()) continue;
+    if (!post_binding(equality.equal, term_node(equality.lhs, end_step.args),
+                      term_node(equality.rhs, end_step.args), kNoOwner))
+      throw std::invalid_argument("the goal's equalities can never hold");
+  }
 }
 
 void Plan::build_initial_network() {
@@ -103,7 +131,7 @@ void Plan::instantiate(StepRecord& step) const {
     preconditions = &action.precondition.literals;
     effects = &action.effects;
   } else if (step.kind == StepKind::kEnd) {
-    preconditions = &problem().goal.literals;
+    preconditions = &problem().goal.literals;  // over step.args, the goal's variables
   }
   step.literal_nodes.clear();
   step.literals.clear();
@@ -323,6 +351,16 @@ bool Plan::withdraw(ConstraintOwner owner) {
   Event event;
   event.kind = EventKind::kBindingsWithdrawn;
   event.owner = owner;
+  record(event, std::move(undo));
+  return true;
+}
+
+bool Plan::settle_ivar(VarId node) {
+  UndoRecord undo = begin_record();
+  if (!bindings_.settle_ivar(node)) return false;
+  Event event;
+  event.kind = EventKind::kIvarSettled;
+  event.lhs = node;
   record(event, std::move(undo));
   return true;
 }

@@ -47,9 +47,14 @@ class Plan {
   using SubscriptionId = std::uint32_t;
 
   // Builds BEGIN with the problem's init as CWD, END with the goal, and for
-  // HDDL problems the initial task network between them. Throws
-  // std::invalid_argument when the problem cannot be represented (a goal
-  // with variables, an inconsistent network constraint or ordering).
+  // HDDL problems the initial task network between them. END's arguments
+  // are one fresh variable per goal parameter (Problem::goal_parameters,
+  // typed by it; variable_origin gives (kEndStep, i)), its preconditions the
+  // goal's literals over them, and the goal's (in)equalities are posted on
+  // them without owner. Throws std::invalid_argument when the problem
+  // cannot be represented (a goal term naming nothing, goal equalities that
+  // can never hold, a goal variable no object fits, an inconsistent network
+  // constraint or ordering).
   explicit Plan(const PlanningTask& task);
   Plan(const Plan&) = delete;
   Plan& operator=(const Plan&) = delete;
@@ -109,6 +114,12 @@ class Plan {
   bool separate(VarId a, VarId b, ConstraintOwner owner = kNoOwner);
   // False, recording nothing, when `owner` holds no live constraint.
   bool withdraw(ConstraintOwner owner);
+  // The world answered Ivar `node` (its sensing action ran, paper section
+  // 5): from now on it is an ordinary variable, which a range from the
+  // answer in the CWD may bind. It is not bound here: the answer reaches
+  // the plan as a CWD fact like any other. False, recording nothing, when
+  // `node` is not a declared Ivar that is still unsettled.
+  bool settle_ivar(VarId node);
   // A fresh variable of no step, typed by `type` (which must outlive the
   // plan): e.g. a method parameter that an expansion shares among its
   // subtasks. One VariableAdded event; undo takes the node back.
@@ -225,7 +236,8 @@ class Plan {
   // ---- text ----
   // Canonical, deterministic text of the whole state (see plan_dump.cc).
   std::string dump() const;
-  // `move(a, ?x12)`, `BEGIN`, `END`: arguments named as PlanNamer does.
+  // `move(a, ?x12)`, `BEGIN`, `END` (`END(?x7, r1)` when the goal has
+  // variables): arguments named as PlanNamer does.
   std::string step_name(StepId step) const;
 
  private:
@@ -293,6 +305,7 @@ class Plan {
   bool post_binding(bool equal, VarId a, VarId b, ConstraintOwner owner);
   bool range_literals_match(StepId producer, std::uint32_t effect, StepId consumer,
                             std::uint32_t precondition) const;
+  void add_goal_variables(StepRecord& end_step);
   void build_initial_network();
 
   UndoRecord begin_record() const;

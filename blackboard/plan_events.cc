@@ -46,6 +46,7 @@ void Plan::revert(const Event& event, UndoRecord& undo) {
     case EventKind::kBindingAdded:
     case EventKind::kSeparationAdded:
     case EventKind::kVariableAdded:
+    case EventKind::kIvarSettled:
       break;  // the marks below restore them
     case EventKind::kBindingsWithdrawn:
       for (std::uint32_t i : undo.withdrawn) constraints_[i].live = true;

@@ -50,21 +50,25 @@ std::string PlanNamer::atom(const GroundAtom& atom) const {
 std::string PlanNamer::step(StepId step) const {
   if (step >= plan_.step_count()) return "#" + std::to_string(step);
   const Domain& domain = plan_.domain();
-  Symbol name = 0;
+  const std::span<const VarId> args = plan_.args(step);
+  std::string text;
   switch (plan_.kind(step)) {
     case StepKind::kBegin:
       return "BEGIN";
     case StepKind::kEnd:
-      return "END";
+      // A ground goal's END keeps its bare name; one with goal variables
+      // shows them, so a reader sees what the plan bound them to.
+      if (args.empty()) return "END";
+      text = "END";
+      break;
     case StepKind::kPrimitive:
-      name = domain.actions[plan_.schema(step)].name;
+      text = domain.symbols.name(domain.actions[plan_.schema(step)].name);
       break;
     case StepKind::kCompound:
-      name = domain.tasks[plan_.schema(step)].name;
+      text = domain.symbols.name(domain.tasks[plan_.schema(step)].name);
       break;
   }
-  std::string text = domain.symbols.name(name) + "(";
-  const std::span<const VarId> args = plan_.args(step);
+  text += "(";
   for (std::size_t i = 0; i < args.size(); ++i) {
     if (i > 0) text += ", ";
     text += node(args[i]);

@@ -24,7 +24,7 @@ class PlanNamer {
   // `on(a, ?x12)`, `not clear(?x3)`.
   std::string literal(const PlanLiteral& literal) const;
   std::string atom(const GroundAtom& atom) const;
-  // `move(a, ?x12)`, `BEGIN`, `END`.
+  // `move(a, ?x12)`, `BEGIN`, `END`; `END(?x7, r1)` for a goal with variables.
   std::string step(StepId step) const;
   // `s3 move(a, ?x12)`.
   std::string labelled_step(StepId step) const;

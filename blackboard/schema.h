@@ -162,6 +162,10 @@ struct Requirements {
   bool equality = false;
   bool hierarchy = false;
   bool method_preconditions = false;
+  // :existential-preconditions, or :quantified-preconditions (which also
+  // announces `forall`; that stays refused where it stands). Only the
+  // goal's top-level `exists` is read (docs/language.md).
+  bool existential_preconditions = false;
   std::vector<std::string> declared;  // as written, lower case, in order
 };
 
@@ -203,7 +207,14 @@ struct Problem {
   SourceLocation location;
   std::vector<Object> objects;  // the domain's constants first, then :objects
   std::vector<GroundAtom> init;
-  Condition goal;  // terms are constants only
+  // The goal's variables: one per variable of each top-level `exists` of
+  // the :goal, in the order written (a name reused by two blocks is two
+  // variables). Terms of `goal` index this list as a schema's terms index
+  // its parameters; empty for a ground goal. The goal holds in a state when
+  // some assignment of objects fitting these types satisfies `goal`'s
+  // equalities and makes every literal true; END carries one variable each.
+  std::vector<Parameter> goal_parameters;
+  Condition goal;  // over goal_parameters and objects
   bool has_goal = false;
   bool has_htn = false;
   TaskNetwork htn;  // terms index htn.parameters or are constants

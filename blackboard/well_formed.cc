@@ -187,11 +187,13 @@ class Checker {
     const Domain& domain = plan_.domain();
     for (StepId s : plan_.live_steps()) {
       const StepKind kind = plan_.kind(s);
-      if (kind != StepKind::kPrimitive && kind != StepKind::kCompound) continue;
+      if (kind == StepKind::kBegin) continue;
       const bool primitive = kind == StepKind::kPrimitive;
-      const std::vector<Parameter>& parameters = primitive
-                                                     ? domain.actions[plan_.schema(s)].parameters
-                                                     : domain.tasks[plan_.schema(s)].parameters;
+      // END's arguments are the goal's variables (Problem::goal_parameters).
+      const std::vector<Parameter>& parameters =
+          kind == StepKind::kEnd ? plan_.problem().goal_parameters
+          : primitive            ? domain.actions[plan_.schema(s)].parameters
+                                 : domain.tasks[plan_.schema(s)].parameters;
       const std::span<const VarId> args = plan_.args(s);
       for (std::uint32_t i = 0; i < args.size() && i < parameters.size(); ++i) {
         const std::optional<ObjectId> value = plan_.bindings().value(args[i]);
@@ -203,7 +205,10 @@ class Checker {
                  ", which does not fit its type");
         const std::vector<std::uint32_t>* ivars =
             primitive ? &domain.actions[plan_.schema(s)].ivars : nullptr;
-        if (ivars != nullptr && std::binary_search(ivars->begin(), ivars->end(), i))
+        // An Ivar the world has answered (Plan::settle_ivar) may be bound.
+        const bool settled =
+            !plan_.bindings().is_constant(args[i]) && !plan_.bindings().declared_ivar(args[i]);
+        if (ivars != nullptr && std::binary_search(ivars->begin(), ivars->end(), i) && !settled)
           report("binding: Ivar " + what + " is bound to the constant " + names_.object(*value));
       }
     }

@@ -5,5 +5,11 @@ add_library(ipem_scheduler STATIC
   budget.cc
   flaw_detector.cc
   scheduler.cc
+  scheduler_commitments.cc
 )
 target_link_libraries(ipem_scheduler PUBLIC ipem_knowledge_sources TBB::tbb PRIVATE spdlog::spdlog)
+
+# The executive: the scheduler interleaved with execution on an Effector
+# (sim/effector.h) and monitoring of what the world does.
+add_library(ipem_executive STATIC executive.cc executive_names.cc)
+target_link_libraries(ipem_executive PUBLIC ipem_scheduler ipem_sim PRIVATE spdlog::spdlog)

@@ -35,6 +35,10 @@ std::string_view to_string(RunStatus status) {
       return "memory limit";
     case RunStatus::kStopped:
       return "stopped";
+    case RunStatus::kCommitment:
+      return "commitment";
+    case RunStatus::kWaiting:
+      return "waiting";
   }
   return "unknown";
 }
@@ -85,7 +89,7 @@ Scheduler::Scheduler(blackboard::Plan& plan, std::vector<GuardedKnowledgeSource>
   step_bound_ = settings_.initial_step_bound;
   statistics_.step_bound = step_bound_;
   root_mark_ = plan_->mark();
-  nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, root_mark_});
+  nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, root_mark_, {}});
   open_.push(OpenEntry{0, 0});
   statistics_.open_peak = 1;
 }
@@ -120,7 +124,7 @@ bool Scheduler::handle(PluginFailure failure) {
 
 RunStatus Scheduler::step() {
   if (status_ == RunStatus::kSolved || status_ == RunStatus::kNoSolution ||
-      status_ == RunStatus::kStopped)
+      status_ == RunStatus::kStopped || status_ == RunStatus::kCommitment)
     return status_;
   status_ = RunStatus::kRunning;
   ++statistics_.cycles;
@@ -187,7 +191,7 @@ std::unique_ptr<Agenda> Scheduler::detect() {
   return std::make_unique<Agenda>(*plan_, result.flaws, sources_by_index_);
 }
 
-const AgendaTask* Scheduler::choose(const Agenda& agenda) {
+const AgendaTask* Scheduler::choose(const Agenda& agenda, bool& chosen_ready) {
   const knowledge_sources::Strategy& strategy = *strategy_.strategy;
   std::string what;
   const AgendaTask* best = nullptr;
@@ -209,6 +213,7 @@ const AgendaTask* Scheduler::choose(const Agenda& agenda) {
       best_ready = *ready;
     }
   }
+  chosen_ready = best_ready;
   return best;
 }
 
@@ -250,15 +255,27 @@ std::uint32_t Scheduler::position_of(const AgendaTask& task) const {
   return static_cast<std::uint32_t>(&task.source() - sources_.data());
 }
 
+DecisionRecord Scheduler::record_of(std::uint32_t source, const Flaw& flaw, const Fix& fix,
+                                    std::string description) const {
+  const GuardedKnowledgeSource& ks = sources_[source];
+  const auto& kinds = ks.info().fix_kinds;
+  return DecisionRecord{
+      statistics_.cycles,     flaw.source,
+      ks.info().name,         ks.info().flaw_class,
+      std::move(description), fix.kind < kinds.size() ? kinds[fix.kind] : std::to_string(fix.kind),
+      fix.backtrackable};
+}
+
+std::string Scheduler::describe_if_asked(std::uint32_t source, const Flaw& flaw) const {
+  return options_.describe_decisions ? sources_[source].describe(*plan_, flaw) : std::string();
+}
+
 void Scheduler::report(std::uint32_t source, const Flaw& flaw, const Fix& fix) {
   const GuardedKnowledgeSource& ks = sources_[source];
   ++statistics_.plans_created;
   ++statistics_.fixed_by_class[ks.info().flaw_class];
   if (!options_.on_decision) return;
-  const auto& kinds = ks.info().fix_kinds;
-  options_.on_decision(DecisionRecord{
-      statistics_.cycles, ks.info().name, ks.info().flaw_class, ks.describe(*plan_, flaw),
-      fix.kind < kinds.size() ? kinds[fix.kind] : std::to_string(fix.kind), fix.backtrackable});
+  options_.on_decision(record_of(source, flaw, fix, ks.describe(*plan_, flaw)));
 }
 
 std::string Scheduler::exhausted_message() const {
@@ -285,15 +302,23 @@ RunStatus Scheduler::depth_first_cycle() {
     if (accept(reason)) return finish(RunStatus::kSolved, "the plan has no flaw left");
     return backtrack();
   }
-  const AgendaTask* task = choose(*agenda);
+  bool ready = true;
+  const AgendaTask* task = choose(*agenda, ready);
   if (task == nullptr) return status_;
+  if (!ready && options_.wait_when_only_held)
+    return finish(RunStatus::kWaiting, "every task left is on hold");
   std::optional<std::vector<Fix>> fixes = ordered_fixes(*task);
   if (!fixes) return status_;
-  Decision decision{position_of(*task), task->flaw(), std::move(*fixes), 0, plan_->mark(), false};
+  if (pause_before(*task, *fixes)) return status_;
+  const std::uint32_t source = position_of(*task);
+  Decision decision{source, task->flaw(),  std::move(*fixes),
+                    0,      plan_->mark(), false,
+                    0,      false,         describe_if_asked(source, task->flaw())};
   while (decision.next < decision.fixes.size()) {
     const Fix& fix = decision.fixes[decision.next++];
     if (apply(decision.source, decision.flaw, fix)) {
       decision.committed = !fix.backtrackable;
+      decision.after_mark = plan_->mark();
       report(decision.source, decision.flaw, fix);
       decisions_.push_back(std::move(decision));
       return status_;
@@ -308,15 +333,33 @@ RunStatus Scheduler::backtrack() {
   ++statistics_.backtracks;
   while (!decisions_.empty()) {
     Decision& decision = decisions_.back();
-    if (decision.committed)
-      return finish(RunStatus::kNoSolution,
-                    "every alternative after a commitment (a fix that cannot be taken back) "
-                    "failed");
+    if (decision.committed) {
+      // A deepening iteration restarts right after the newest commitment:
+      // nothing before it can be taken back.
+      if (bound_cut_ && settings_.step_bound_increment != 0) {
+        plan_->undo_to(decision.after_mark);
+        return deepen();
+      }
+      if (!options_.backtrack_over_commitments)
+        return finish(RunStatus::kNoSolution,
+                      decision.barrier
+                          ? "every alternative after the world's last change failed"
+                          : "every alternative after a commitment (a fix that cannot be taken "
+                            "back) failed");
+      // The paper's first policy (3.4.1): the commitment has one fix
+      // anyway; carry on up to earlier choice points. The caller posts
+      // again what the world did since (take_crossed_commitment).
+      plan_->undo_to(decision.mark);
+      crossed_commitment_ = true;
+      decisions_.pop_back();
+      continue;
+    }
     plan_->undo_to(decision.mark);
     while (decision.next < decision.fixes.size()) {
       const Fix& fix = decision.fixes[decision.next++];
       if (apply(decision.source, decision.flaw, fix)) {
         decision.committed = !fix.backtrackable;
+        decision.after_mark = plan_->mark();
         report(decision.source, decision.flaw, fix);
         return status_;
       }
@@ -325,19 +368,21 @@ RunStatus Scheduler::backtrack() {
     decisions_.pop_back();
   }
   plan_->undo_to(root_mark_);
-  if (bound_cut_ && settings_.step_bound_increment != 0) {
-    bound_cut_ = false;
-    step_bound_ += settings_.step_bound_increment;
-    statistics_.step_bound = step_bound_;
-    ++statistics_.iterations;
-    if (auto logger = spdlog::get("ipem"))
-      logger->info("depth-first iteration {}: step bound {}", statistics_.iterations, step_bound_);
-    return status_;
-  }
+  if (bound_cut_ && settings_.step_bound_increment != 0) return deepen();
   if (bound_cut_)
     return finish(RunStatus::kNoSolution,
                   "no plan of at most " + std::to_string(step_bound_) + " steps exists");
   return finish(RunStatus::kNoSolution, exhausted_message());
+}
+
+RunStatus Scheduler::deepen() {
+  bound_cut_ = false;
+  step_bound_ += settings_.step_bound_increment;
+  statistics_.step_bound = step_bound_;
+  ++statistics_.iterations;
+  if (auto logger = spdlog::get("ipem"))
+    logger->info("depth-first iteration {}: step bound {}", statistics_.iterations, step_bound_);
+  return status_;
 }
 
 // ---- best-first: the search tree ----
@@ -395,11 +440,18 @@ RunStatus Scheduler::best_first_cycle() {
     ++statistics_.dead_ends;
     return status_;
   }
-  const AgendaTask* task = choose(*agenda);
+  bool ready = true;
+  const AgendaTask* task = choose(*agenda, ready);
   if (task == nullptr) return status_;
+  if (!ready && options_.wait_when_only_held) {
+    open_.push(OpenEntry{value, node});  // the same plan again once the world moved
+    return finish(RunStatus::kWaiting, "every task left is on hold");
+  }
   std::optional<std::vector<Fix>> fixes = ordered_fixes(*task);
   if (!fixes) return status_;
+  if (pause_before(*task, *fixes)) return status_;
   const std::uint32_t source = position_of(*task);
+  const std::string description = describe_if_asked(source, task->flaw());
   if (auto logger = spdlog::get("ipem"); logger && logger->should_log(spdlog::level::trace))
     logger->trace("expand plan {} (depth {}, value {}, {} steps): {} flaw(s), {} '{}', {} fix(es)",
                   node, nodes_[node].depth, value, plan_size(), agenda->size(),
@@ -415,7 +467,8 @@ RunStatus Scheduler::best_first_cycle() {
     any = true;
     report(source, task->flaw(), fix);
     const auto child = static_cast<std::uint32_t>(nodes_.size());
-    nodes_.push_back(Node{node, nodes_[node].depth + 1, source, task->flaw(), fix, plan_->mark()});
+    nodes_.push_back(
+        Node{node, nodes_[node].depth + 1, source, task->flaw(), fix, plan_->mark(), description});
     current_ = child;
     const std::unique_ptr<Agenda> child_agenda = detect();
     if (!child_agenda) return status_;

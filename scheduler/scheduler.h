@@ -29,6 +29,7 @@
 #include <optional>
 #include <queue>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blackboard/plan.h"
@@ -48,6 +49,15 @@ enum class RunStatus : std::uint8_t {
   kStepLimit,
   kMemoryLimit,
   kStopped,  // a plugin failed and the policy is to stop (failure())
+  // Only with SchedulerOptions::pause_at_commitments: the chosen task's
+  // first fix cannot be taken back (an execution, an excision the world
+  // caused); pending_commitment() says which. The caller commits it (commit())
+  // or changes the plan and rebases (rebase()).
+  kCommitment,
+  // Only with SchedulerOptions::wait_when_only_held: every task left is
+  // held (Strategy::ready said no), e.g. on an Ivar nobody has sensed yet;
+  // the plan can only move on once the world changes it (rebase()).
+  kWaiting,
 };
 
 // "running", "solved", "no solution", "time limit", ...
@@ -76,6 +86,7 @@ struct Statistics {
 // One decision, as reported to SchedulerOptions::on_decision.
 struct DecisionRecord {
   std::uint64_t cycle = 0;
+  std::uint32_t source = 0;  // registry index of the knowledge source (Flaw::source)
   std::string knowledge_source;
   std::string flaw_class;
   std::string flaw;      // the knowledge source's describe()
@@ -102,6 +113,30 @@ struct SchedulerOptions {
   // Called for every fix applied to make a new plan (costly: it describes
   // the flaw); unset by default.
   std::function<void(const DecisionRecord&)> on_decision;
+
+  // For an executive (scheduler/executive.h), which interleaves the search
+  // with a world that changes under it:
+  // - stop before a commitment instead of applying it (kCommitment), so the
+  //   executive can start the action on an effector first;
+  // - stop when only held tasks are left (kWaiting) instead of working on
+  //   one that cannot succeed yet;
+  // - describe each decision when it is taken, for path();
+  // - depth-first only: on a dead end, backtrack past commitments to
+  //   earlier choice points (the paper's first policy, 3.4.1) instead of
+  //   giving up there; crossed_commitment() then tells the caller that what
+  //   the world did since must be posted again.
+  bool pause_at_commitments = false;
+  bool wait_when_only_held = false;
+  bool describe_decisions = false;
+  bool backtrack_over_commitments = false;
+};
+
+// A commitment the scheduler stopped before (kCommitment).
+struct PendingCommitment {
+  std::uint32_t source = 0;  // position in the scheduler's sources
+  knowledge_sources::Flaw flaw;
+  knowledge_sources::Fix fix;
+  DecisionRecord record;  // with the flaw described
 };
 
 class Scheduler {
@@ -126,6 +161,30 @@ class Scheduler {
   const std::string& status_message() const { return status_message_; }
   const std::optional<knowledge_sources::PluginFailure>& failure() const { return failure_; }
   const Statistics& statistics() const { return statistics_; }
+
+  // ---- for an executive ----
+  // The commitment the scheduler stopped before, while kCommitment.
+  const std::optional<PendingCommitment>& pending_commitment() const { return pending_; }
+  // Applies the pending commitment to the current plan and makes the result
+  // the root of the search (its alternatives are gone). kRunning after it;
+  // kStopped if the knowledge source failed, kNoSolution if it refused.
+  RunStatus commit();
+  // The caller changed the plan itself (the world's changes, posted from
+  // plan mark `changes_from` on): the current plan becomes the root of the
+  // search, which goes on from there (kRunning). Depth-first keeps the
+  // decisions before it, behind a commitment; best-first drops its other
+  // open plans, which were made against the old world.
+  void rebase(std::size_t changes_from);
+  // The decisions that made the current plan from the last commitment or
+  // rebase, oldest first (descriptions with describe_decisions).
+  std::vector<DecisionRecord> path() const;
+  // True once depth-first backtracking undid a commitment or a rebase
+  // (backtrack_over_commitments); reading it clears it.
+  bool take_crossed_commitment() { return std::exchange(crossed_commitment_, false); }
+  // The knowledge sources in scheduler order (PendingCommitment::source).
+  const knowledge_sources::GuardedKnowledgeSource& source(std::uint32_t position) const {
+    return sources_[position];
+  }
   const knowledge_sources::SearchSettings& search_settings() const { return settings_; }
   // After kSolved, the solution; otherwise the plan of the current node.
   const blackboard::Plan& plan() const { return *plan_; }
@@ -139,7 +198,8 @@ class Scheduler {
     std::uint32_t source = 0;  // position in sources_ of the fix's knowledge source
     knowledge_sources::Flaw flaw;
     knowledge_sources::Fix fix;
-    std::size_t mark = 0;  // plan.mark() once applied; valid on the current path
+    std::size_t mark = 0;     // plan.mark() once applied; valid on the current path
+    std::string description;  // describe_decisions: the flaw, when the fix was made
   };
 
   struct Decision {  // one entry of the depth-first decision list
@@ -149,6 +209,11 @@ class Scheduler {
     std::size_t next = 0;    // the fix to try next
     std::size_t mark = 0;    // plan.mark() before any of its fixes
     bool committed = false;  // the applied fix was not backtrackable
+    // Commitments: plan.mark() right after it, where a deepening iteration
+    // restarts (it cannot go back further).
+    std::size_t after_mark = 0;
+    bool barrier = false;     // a rebase: the world changed the plan, no fix
+    std::string description;  // describe_decisions
   };
 
   struct OpenEntry {
@@ -165,10 +230,18 @@ class Scheduler {
   RunStatus depth_first_cycle();
   RunStatus best_first_cycle();
   RunStatus backtrack();
+  // Iterative deepening: the next iteration, with a larger step bound.
+  RunStatus deepen();
 
   std::unique_ptr<Agenda> detect();
   // The task to work on, or null after a failure that stops the run.
-  const AgendaTask* choose(const Agenda& agenda);
+  const AgendaTask* choose(const Agenda& agenda, bool& ready);
+  // pause_at_commitments: stops before `fixes` when the first is a
+  // commitment; true when it did.
+  bool pause_before(const AgendaTask& task, const std::vector<knowledge_sources::Fix>& fixes);
+  DecisionRecord record_of(std::uint32_t source, const knowledge_sources::Flaw& flaw,
+                           const knowledge_sources::Fix& fix, std::string description) const;
+  std::string describe_if_asked(std::uint32_t source, const knowledge_sources::Flaw& flaw) const;
   // The task's fixes in the strategy's order; nullopt when the run stops.
   std::optional<std::vector<knowledge_sources::Fix>> ordered_fixes(const AgendaTask& task);
   // Applies one fix through its guard; true when the plan changed.
@@ -212,6 +285,10 @@ class Scheduler {
   std::vector<Node> nodes_;
   std::uint32_t current_ = 0;
   std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open_;
+  std::uint32_t root_ = 0;  // the node of the last commitment or rebase
+
+  std::optional<PendingCommitment> pending_;
+  bool crossed_commitment_ = false;
 };
 
 }  // namespace ipem::scheduler

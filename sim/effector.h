@@ -112,6 +112,11 @@ class Effector {
   // and including it, in time order (ties in a fixed, documented order).
   // Throws std::invalid_argument when `until` is before now().
   virtual std::vector<Observation> advance_until(Time until) = 0;
+
+  // Why the effector can no longer be used, once it cannot (the process
+  // behind sim/process_effector.h died or stopped answering); none while it
+  // works. A failed effector refuses every start and observes nothing more.
+  virtual std::optional<std::string> failure() const { return std::nullopt; }
 };
 
 }  // namespace ipem::sim

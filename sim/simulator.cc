@@ -227,6 +227,42 @@ bool Simulator::cancel(ExecutionId execution) {
   return true;
 }
 
+void Simulator::inject(std::vector<GroundLiteral> changes) {
+  for (const GroundLiteral& change : changes) {
+    const bb::GroundAtom& atom = change.atom;
+    if (atom.predicate >= task_.domain.predicates.size())
+      throw std::invalid_argument("inject: unknown predicate id " + std::to_string(atom.predicate));
+    if (atom.args.size() != task_.domain.predicates[atom.predicate].parameters.size())
+      throw std::invalid_argument("inject: wrong arity for " + describe(task_, atom));
+    for (bb::ObjectId object : atom.args)
+      if (object >= task_.problem.objects.size())
+        throw std::invalid_argument("inject: unknown object id " + std::to_string(object));
+  }
+  Event event;
+  event.changes = std::move(changes);
+  // After the scenario's own events at the same time (class 0, by index).
+  queue_.emplace(EventKey{now_, 0, settings_.events.size() + injections_++, 0}, std::move(event));
+}
+
+bool Simulator::fail_now(ExecutionId execution, std::string reason) {
+  if (!running_.contains(execution)) return false;
+  std::erase_if(queue_, [&](const auto& entry) {
+    return std::get<1>(entry.first) == 2 && std::get<2>(entry.first) == execution;
+  });
+  Event end;
+  end.execution = execution;
+  end.end = End::kFailed;
+  end.reason = std::move(reason);
+  queue_.emplace(EventKey{now_, 2, execution, 2}, std::move(end));
+  return true;
+}
+
+std::vector<ExecutionId> Simulator::running_executions() const {
+  std::vector<ExecutionId> out;
+  for (const auto& [id, running] : running_) out.push_back(id);
+  return out;
+}
+
 std::optional<Time> Simulator::next_event_time() const {
   if (queue_.empty()) return std::nullopt;
   return std::get<0>(queue_.begin()->first);

@@ -54,6 +54,18 @@ class Simulator : public Effector {
   std::optional<Time> next_event_time() const override;
   std::vector<Observation> advance_until(Time until) override;
 
+  // A hand in the world from outside the scenario (a person at `ipem run
+  // --interactive`, a test): `changes` happen now as one exogenous event,
+  // reported by the next advance_until. Throws std::invalid_argument for an
+  // atom that names an unknown predicate or object or has the wrong arity.
+  void inject(std::vector<GroundLiteral> changes);
+  // Makes a running execution give up now: its effects still to come never
+  // land, and kFailed with `reason` comes with the next advance_until. False
+  // when it is not running.
+  bool fail_now(ExecutionId execution, std::string reason);
+  // The executions running now, ascending.
+  std::vector<ExecutionId> running_executions() const;
+
   // The true state, for tests and for a scenario's report; an executive must
   // not look.
   const World& world() const { return world_; }
@@ -99,6 +111,7 @@ class Simulator : public Effector {
   std::map<blackboard::ActionId, std::uint32_t> starts_;  // occurrences so far
   ExecutionId next_execution_ = 1;
   std::uint64_t random_draws_ = 0;
+  std::uint64_t injections_ = 0;
   std::mt19937_64 failure_engine_;
   std::mt19937_64 event_engine_;
 };

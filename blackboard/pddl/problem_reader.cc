@@ -178,6 +178,84 @@ void read_htn(const Source& source, Domain& domain, const DomainIndex& index, co
   problem.has_htn = true;
 }
 
+// Reads the :goal: a conjunction whose conjuncts may be existential blocks
+// `(exists (?x - t ...) GD)`, at the top level only (under `and`s and other
+// such blocks; `exists` anywhere else, `not` around one included, stays
+// refused by BodyReader). Each block appends its variables to
+// problem.goal_parameters, so sibling blocks that reuse a name make two
+// variables, and terms of the goal index that list.
+class GoalReader {
+ public:
+  GoalReader(const Source& source, Domain& domain, const DomainIndex& index, Problem& problem,
+             const DomainIndex::Table& object_index)
+      : source_(source),
+        domain_(domain),
+        index_(index),
+        problem_(problem),
+        object_index_(object_index) {}
+
+  // `visible`: indices into goal_parameters of the variables in scope,
+  // innermost block first (BodyReader resolves a name to its first match,
+  // so an inner block's variable hides an outer one of the same name).
+  void read(const Node& node, const std::vector<std::uint32_t>& visible) {
+    if (node.is_headed("and")) {
+      for (std::size_t i = 1; i < node.children.size(); ++i) read(node.children[i], visible);
+      return;
+    }
+    if (node.is_headed("exists")) {
+      read_exists(node, visible);
+      return;
+    }
+    read_literals(node, visible);
+  }
+
+ private:
+  void read_exists(const Node& node, const std::vector<std::uint32_t>& visible) {
+    if (node.children.size() != 3)
+      source_.fail(node.children.front(), "'exists' takes a variable list and a formula, found " +
+                                              std::to_string(node.children.size() - 1));
+    std::vector<blackboard::Parameter> block =
+        read_parameters(source_, domain_, index_, node.children[1]);
+    std::vector<std::uint32_t> inner;
+    for (blackboard::Parameter& parameter : block) {
+      inner.push_back(static_cast<std::uint32_t>(problem_.goal_parameters.size()));
+      problem_.goal_parameters.push_back(std::move(parameter));
+    }
+    inner.insert(inner.end(), visible.begin(), visible.end());
+    read(node.children[2], inner);
+  }
+
+  // A conjunct without `exists`: read in a scope of the visible variables,
+  // then its parameter terms renumbered into goal_parameters.
+  void read_literals(const Node& node, const std::vector<std::uint32_t>& visible) {
+    std::vector<blackboard::Parameter> scope_parameters;
+    for (const std::uint32_t global : visible)
+      scope_parameters.push_back(problem_.goal_parameters[global]);
+    const BodyReader reader(source_, domain_, index_,
+                            Scope{visible.empty() ? nullptr : &scope_parameters, &problem_.objects,
+                                  &object_index_, "object", "in a goal outside 'exists'"});
+    blackboard::Condition condition = reader.condition(node);
+    auto renumber = [&](blackboard::Term& term) {
+      if (term.is_parameter()) term.index = visible[term.index];
+    };
+    for (blackboard::Literal& literal : condition.literals) {
+      for (blackboard::Term& term : literal.atom.args) renumber(term);
+      problem_.goal.literals.push_back(std::move(literal));
+    }
+    for (blackboard::Equality& equality : condition.equalities) {
+      renumber(equality.lhs);
+      renumber(equality.rhs);
+      problem_.goal.equalities.push_back(equality);
+    }
+  }
+
+  const Source& source_;
+  Domain& domain_;
+  const DomainIndex& index_;
+  Problem& problem_;
+  const DomainIndex::Table& object_index_;
+};
+
 }  // namespace
 
 Problem read_problem_form(const Source& source, Domain& domain, const Node& root,
@@ -211,9 +289,7 @@ Problem read_problem_form(const Source& source, Domain& domain, const Node& root
       source.fail(
           sections.goal->children.front(),
           "':goal' takes one formula, found " + std::to_string(sections.goal->children.size() - 1));
-    const BodyReader reader(source, domain, index,
-                            Scope{nullptr, &problem.objects, &object_index, "object", "in a goal"});
-    problem.goal = reader.condition(sections.goal->children[1]);
+    GoalReader(source, domain, index, problem, object_index).read(sections.goal->children[1], {});
     problem.has_goal = true;
   }
   if (!problem.has_goal && !problem.has_htn)

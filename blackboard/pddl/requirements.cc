@@ -24,6 +24,8 @@ void read_requirements(const Source& source, const Node& section, blackboard::Re
       out.hierarchy = true;
     } else if (name == ":method-preconditions") {
       out.method_preconditions = true;
+    } else if (name == ":existential-preconditions" || name == ":quantified-preconditions") {
+      out.existential_preconditions = true;
     } else {
       source.fail(item, "unsupported requirement " + item.text);
     }

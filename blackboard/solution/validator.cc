@@ -2,6 +2,8 @@
 // does the decomposition.
 #include "blackboard/solution/validator.h"
 
+#include <algorithm>
+
 #include "blackboard/solution/decomposition_tree.h"
 #include "blackboard/solution/ground_state.h"
 #include "blackboard/solution/hierarchy_check.h"
@@ -91,9 +93,119 @@ Violation execute(const bb::PlanningTask& task, const SolutionPlan& plan, StateT
   return std::nullopt;
 }
 
+// A goal with variables holds when some assignment of objects fitting the
+// variables' types satisfies its equalities and makes every literal true.
+// Backtracking in the order the variables are declared; each literal and
+// equality is checked as soon as its last variable is bound. When none
+// works, the refusal names the failure reached with the most variables
+// bound, which is the nearest miss a reader can act on.
+class GoalAssignment {
+ public:
+  GoalAssignment(const bb::PlanningTask& task, const StateTimeline& states)
+      : task_(task),
+        goal_(task.problem.goal),
+        parameters_(task.problem.goal_parameters),
+        states_(states),
+        text_(task, parameters_),
+        binding_(parameters_.size()),
+        literals_at_(parameters_.size() + 1),
+        equalities_at_(parameters_.size() + 1) {
+    for (std::size_t i = 0; i < goal_.literals.size(); ++i)
+      literals_at_[depth_of(goal_.literals[i].atom.args)].push_back(i);
+    for (std::size_t i = 0; i < goal_.equalities.size(); ++i) {
+      const bb::Equality& e = goal_.equalities[i];
+      equalities_at_[depth_of(std::vector<bb::Term>{e.lhs, e.rhs})].push_back(i);
+    }
+  }
+
+  Violation check() {
+    for (std::uint32_t i = 0; i < parameters_.size(); ++i) {
+      std::vector<bb::ObjectId> fitting;
+      for (bb::ObjectId o = 0; o < task_.problem.objects.size(); ++o)
+        if (task_.domain.fits(task_.problem.objects[o].types, parameters_[i].type))
+          fitting.push_back(o);
+      if (fitting.empty()) return "no object fits the goal variable " + text_.parameter(i);
+      candidates_.push_back(std::move(fitting));
+    }
+    if (extend(0)) return std::nullopt;
+    // A failure before any variable is bound is a ground conjunct: told as
+    // a ground goal's is.
+    if (nearest_depth_ == 0) return nearest_failure_;
+    std::string variables;
+    for (std::uint32_t i = 0; i < parameters_.size(); ++i)
+      variables += (i == 0 ? "" : ", ") + text_.parameter(i);
+    return "no objects for the goal variables " + variables +
+           " make the goal hold at the end of the plan (nearest: " +
+           text_.bound_values(nearest_binding_) + ", where " + nearest_failure_ + ")";
+  }
+
+ private:
+  // The number of variables bound when all of `terms` are: one past the
+  // highest parameter index among them.
+  static std::size_t depth_of(const std::vector<bb::Term>& terms) {
+    std::size_t depth = 0;
+    for (const bb::Term& t : terms)
+      if (t.is_parameter()) depth = std::max<std::size_t>(depth, t.index + 1);
+    return depth;
+  }
+
+  // Whether the conditions that become ground at `depth` hold; remembers
+  // the first that does not when it is the deepest failure so far.
+  bool conditions_hold(std::size_t depth) {
+    std::optional<std::string> failure;
+    for (const std::size_t i : literals_at_[depth]) {
+      const bb::Literal& literal = goal_.literals[i];
+      const std::optional<bb::GroundAtom> atom = ground_atom(literal.atom, binding_);
+      if (!atom || states_.holds(*atom) != literal.positive) {
+        failure = "goal " + text_.literal(literal, binding_) + " does not hold";
+        break;
+      }
+    }
+    for (std::size_t k = 0; !failure && k < equalities_at_[depth].size(); ++k) {
+      const bb::Equality& equality = goal_.equalities[equalities_at_[depth][k]];
+      const auto lhs = ground_term(equality.lhs, binding_);
+      const auto rhs = ground_term(equality.rhs, binding_);
+      if (!lhs || !rhs || (*lhs == *rhs) != equality.equal)
+        failure = "goal " + text_.equality(equality, binding_) + " does not hold";
+    }
+    if (!failure) return true;
+    if (nearest_failure_.empty() || depth > nearest_depth_) {
+      nearest_depth_ = depth;
+      nearest_binding_ = binding_;
+      nearest_failure_ = depth == 0 ? *failure + " at the end of the plan" : *failure;
+    }
+    return false;
+  }
+
+  bool extend(std::size_t depth) {
+    if (!conditions_hold(depth)) return false;
+    if (depth == parameters_.size()) return true;
+    for (const bb::ObjectId object : candidates_[depth]) {
+      binding_[depth] = object;
+      if (extend(depth + 1)) return true;
+    }
+    binding_[depth].reset();
+    return false;
+  }
+
+  const bb::PlanningTask& task_;
+  const bb::Condition& goal_;
+  const std::vector<bb::Parameter>& parameters_;
+  const StateTimeline& states_;
+  const SchemaText text_;
+  Binding binding_;
+  std::vector<std::vector<bb::ObjectId>> candidates_;  // per variable, ascending
+  std::vector<std::vector<std::size_t>> literals_at_;  // by depth_of
+  std::vector<std::vector<std::size_t>> equalities_at_;
+  std::size_t nearest_depth_ = 0;
+  Binding nearest_binding_;
+  std::string nearest_failure_;
+};
+
 Violation check_goal(const bb::PlanningTask& task, const StateTimeline& states) {
   const bb::Problem& problem = task.problem;
   if (!problem.has_goal) return std::nullopt;
+  if (!problem.goal_parameters.empty()) return GoalAssignment(task, states).check();
   const std::vector<bb::Parameter> no_parameters;
   const SchemaText text(task, no_parameters);
   const Binding none;

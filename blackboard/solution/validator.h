@@ -8,11 +8,11 @@
 // step's arguments fit the action's parameter types and its precondition
 // holds (positive literals true, negative ones false, equalities on its
 // arguments), then its deletes and then its adds are applied; the goal holds
-// at the end. Hierarchical plans must moreover refine the initial task
-// network (docs/plans.md spells the rules out): roots match the :htn
-// subtasks, each decomposition matches its method (task, subtasks,
-// :constraints, :ordering, precondition before the first step below it),
-// every step lies under exactly one task and every task under a root.
+// at the end (a goal with variables: under some assignment of objects that
+// fit their types and satisfy the goal's equalities). Hierarchical plans must moreover refine the
+// initial task network (docs/plans.md spells the rules out): roots match the :htn subtasks, each
+// decomposition matches its method (task, subtasks, :constraints, :ordering, precondition before
+// the first step below it), every step lies under exactly one task and every task under a root.
 
 #include <cstddef>
 #include <optional>

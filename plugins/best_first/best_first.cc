@@ -34,6 +34,21 @@ int class_order(std::string_view flaw_class) {
   return 3;
 }
 
+// Which tier a class belongs to, before anything else is compared. What
+// the world did is repaired first (paper 3.4: unsupported ranges, range
+// extensions and timed-out actions lead); then planning, the only tier
+// whose order depends on fixes; a redundant step is excised before anything
+// is executed, and an action is executed only when nothing else is left
+// but held tasks, so that the plan it belongs to is complete.
+int class_tier(std::string_view flaw_class) {
+  if (flaw_class == common::kUnsupportedRange || flaw_class == common::kUnextendedRange ||
+      flaw_class == common::kTimedOutAction)
+    return 0;
+  if (flaw_class == common::kRedundantAction) return 2;
+  if (flaw_class == common::kUnexecutedAction) return 3;
+  return 1;
+}
+
 class BestFirst final : public ks::Strategy {
  public:
   explicit BestFirst(const ks::OptionValues& options)
@@ -46,6 +61,7 @@ class BestFirst final : public ks::Strategy {
         htn_weight_(options.get_double("htn-weight")),
         reuse_(options.get_bool("reuse")),
         postpone_possible_conflicts_(options.get_bool("postpone-possible-conflicts")),
+        serendipity_(options.get_bool("serendipity")),
         hold_below_any_compound_(options.get_string("hold-open-conditions") == "below-compound"),
         earliest_expansion_(options.get_string("expansion-order") == "earliest"),
         use_guide_(options.get_string("guide") == "state-space"),
@@ -58,11 +74,14 @@ class BestFirst final : public ks::Strategy {
   }
 
   ks::SearchSettings search_settings() const override {
-    return {ks::SearchRegime::kBestFirst, 0, 0, {"linearize.codesignation=possible"}};
+    std::vector<std::string> sources{"linearize.codesignation=possible"};
+    if (serendipity_) sources.push_back("extend-range.serendipitous=true");
+    return {ks::SearchRegime::kBestFirst, 0, 0, std::move(sources)};
   }
 
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
     const std::string_view flaw_class = task.flaw_class();
+    if (common::awaits_sensing(plan, task)) return false;
     if (flaw_class == common::kUnsupportedPrecondition)
       return !common::awaits_expansion(plan, task.flaw(), hold_below_any_compound_);
     if (flaw_class == common::kUnresolvedConflict && postpone_possible_conflicts_)
@@ -72,6 +91,12 @@ class BestFirst final : public ks::Strategy {
 
   bool prefer(const bb::Plan& plan, const ks::AgendaEntry& a,
               const ks::AgendaEntry& b) const override {
+    const int a_tier = class_tier(a.flaw_class()), b_tier = class_tier(b.flaw_class());
+    if (a_tier != b_tier) return a_tier < b_tier;
+    // The world's repairs in the paper's order: a range is extended to what
+    // an execution achieved before the execution's step is excised.
+    if (a_tier == 0 && a.flaw_class() != b.flaw_class())
+      return common::paper_class_rank(a.flaw_class()) < common::paper_class_rank(b.flaw_class());
     const std::size_t a_fixes = a.fix_count(), b_fixes = b.fix_count();
     // Dead ends and forced flaws first under both selections.
     const int a_forced = a_fixes == 0 ? 0 : a_fixes == 1 ? 1 : 2;
@@ -224,6 +249,7 @@ class BestFirst final : public ks::Strategy {
   double htn_weight_;
   bool reuse_;
   bool postpone_possible_conflicts_;
+  bool serendipity_;
   bool hold_below_any_compound_;
   bool earliest_expansion_;
   bool use_guide_;
@@ -278,6 +304,12 @@ ks::StrategyInfo best_first_info() {
        ks::bool_option("postpone-possible-conflicts", true,
                        "Hold conflicts whose clobbering only possibly codesignates until "
                        "nothing else is left."),
+       ks::bool_option("serendipity", false,
+                       "Extend a range from an unexecuted step to the CWD when the world "
+                       "already made its proposition true (sets extend-range.serendipitous). "
+                       "Off, as the paper advises (3.3.4): every range whose proposition holds "
+                       "becomes a choice, which multiplies the search (bench/repair_latency: "
+                       "10-block plans time out with it on)."),
        ks::enum_option("hold-open-conditions", {"below-compound", "below-producer"},
                        "below-compound",
                        "HTN: hold an open condition while any unexpanded compound step may come "

@@ -26,8 +26,9 @@ std::uint32_t achiever_of(const bb::GroundAtom& atom, bool positive,
 
 }  // namespace
 
-PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> sequence)
-    : sequence_(std::move(sequence)) {
+PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> sequence,
+                     std::vector<bb::ObjectId> goal_binding)
+    : sequence_(std::move(sequence)), goal_binding_(std::move(goal_binding)) {
   compute_achievers(plan);
   // The steps END needs: the closure of its achievers.
   const std::size_t n = sequence_.size();
@@ -92,12 +93,21 @@ void PlanGuide::compute_achievers(const bb::Plan& plan) {
       }
   }
   // END's preconditions are the goals, in the order the plan lists them.
-  const bb::Codesignation& bindings = plan.bindings();
-  for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
-    atom.predicate = goal.predicate;
-    atom.args.clear();
-    for (const bb::VarId arg : goal.args) atom.args.push_back(bindings.value(arg).value_or(0));
-    achievers_.push_back(achiever_of(atom, goal.positive, last_adder, last_deleter));
+  if (goal_binding_.empty()) {
+    const bb::Codesignation& bindings = plan.bindings();
+    for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
+      atom.predicate = goal.predicate;
+      atom.args.clear();
+      for (const bb::VarId arg : goal.args) atom.args.push_back(bindings.value(arg).value_or(0));
+      achievers_.push_back(achiever_of(atom, goal.positive, last_adder, last_deleter));
+    }
+  } else {
+    // The goal's instance the sequence reaches (END's literals are the
+    // problem's, in order, over END's arguments).
+    for (const bb::Literal& goal : plan.problem().goal.literals) {
+      common::ground_atom(goal.atom, goal_binding_, atom);
+      achievers_.push_back(achiever_of(atom, goal.positive, last_adder, last_deleter));
+    }
   }
   achiever_begin_.push_back(static_cast<std::uint32_t>(achievers_.size()));
 }
@@ -206,6 +216,8 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
     result.matched = matched;
     return result;
   }
+  // END stands for the goal instance the guide reaches.
+  if (!goal_binding_.empty() && !can_denote(plan, bb::kEndStep, goal_binding_)) return result;
   guide_step_used_.assign(end_index + 1, false);
   worklist_.assign(1, bb::kEndStep);
 
@@ -261,6 +273,16 @@ std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
   std::vector<bb::GroundAtom> state;
   for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
     if (plan.cwd_fact_alive(fact)) state.push_back(plan.cwd_fact(fact));
+  const bb::Problem& problem = plan.problem();
+  if (!problem.goal_parameters.empty()) {
+    // The goal's own variables, not END's current bindings: the guide is
+    // kept for every plan with this CWD, whatever each binds END to.
+    if (problem.has_htn) return std::nullopt;
+    const common::LiftedGoal goal{problem.goal_parameters, &problem.goal};
+    common::ForwardSearchResult found = common::forward_search(plan.task(), state, goal, limits);
+    if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+    return PlanGuide(plan, std::move(found.plan), std::move(found.goal_binding));
+  }
   std::vector<common::GroundGoal> goals;
   const bb::Codesignation& bindings = plan.bindings();
   for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {

@@ -25,6 +25,15 @@
 //
 // Numbering: guide step i in [1, size()] is the sequence's element i - 1;
 // 0 stands for BEGIN and size() + 1 for END.
+//
+// A goal with variables (PDDL `exists`): the search grounds it lazily (one
+// goal instance per assignment, tried in its goal test, see
+// common::LiftedGoal) and the guide keeps the instance the sequence
+// reaches; END stands for it as any step stands for its guide step, so a
+// plan follows the guide only while END's variables can still denote that
+// instance. A hierarchical problem with such a goal gets no guide (the
+// progression HTN search takes ground goals only): the strategy then
+// searches the plan space by its own estimate.
 
 #include <cstddef>
 #include <cstdint>
@@ -43,7 +52,10 @@ class PlanGuide {
  public:
   // `sequence` must be applicable from the plan's CWD and reach its goals
   // (END's preconditions), as forward_search returns it.
-  PlanGuide(const blackboard::Plan& plan, std::vector<common::GroundStep> sequence);
+  // `goal_binding`: for a goal with variables, the objects END's arguments
+  // stand for (one per goal variable) at the end of the sequence.
+  PlanGuide(const blackboard::Plan& plan, std::vector<common::GroundStep> sequence,
+            std::vector<blackboard::ObjectId> goal_binding = {});
   // A decomposition of the plan's initial task network.
   PlanGuide(const blackboard::Plan& plan, common::HtnSearchResult decomposition);
 
@@ -79,6 +91,7 @@ class PlanGuide {
   bool links_and_orders_agree(const blackboard::Plan& plan) const;
 
   std::vector<common::GroundStep> sequence_;
+  std::vector<blackboard::ObjectId> goal_binding_;  // empty for a ground goal
   std::vector<std::uint32_t> achiever_begin_;  // per guide step incl. BEGIN and END, then the end
   std::vector<std::uint32_t> achievers_;
   std::size_t needed_ = 0;
@@ -93,8 +106,9 @@ class PlanGuide {
 };
 
 // The guide for `plan`'s task from its current CWD to its goals (and, for
-// an HTN problem, through its initial task network); nullopt when a goal
-// is not ground or the search found no plan within `limits`.
+// an HTN problem, through its initial task network); nullopt when the
+// search found no plan within `limits`, or for an HTN problem whose goal
+// has variables.
 std::optional<PlanGuide> make_plan_guide(const blackboard::Plan& plan,
                                          const common::ForwardSearchLimits& limits);
 

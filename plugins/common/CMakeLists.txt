@@ -14,6 +14,7 @@ add_library(ipem_plugins_common STATIC
   relaxed_plan.cc
   task_costs.cc
   task_effects.cc
+  threats.cc
   heuristics.cc
 )
 target_link_libraries(ipem_plugins_common PUBLIC ipem_blackboard)

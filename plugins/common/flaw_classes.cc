@@ -15,6 +15,12 @@ std::optional<std::size_t> paper_class_rank(std::string_view flaw_class) {
   return static_cast<std::size_t>(it - kPaperClassOrder.begin());
 }
 
+bool is_execution_class(std::string_view flaw_class) {
+  return flaw_class == kUnsupportedRange || flaw_class == kUnextendedRange ||
+         flaw_class == kTimedOutAction || flaw_class == kUnexecutedAction ||
+         flaw_class == kRedundantAction;
+}
+
 bool awaits_expansion(const bb::Plan& plan, const knowledge_sources::Flaw& flaw,
                       bool any_compound) {
   const bb::StepId consumer = precondition_consumer(flaw);
@@ -26,9 +32,28 @@ bool awaits_expansion(const bb::Plan& plan, const knowledge_sources::Flaw& flaw,
     if (!plan.alive(s) || plan.kind(s) != bb::StepKind::kCompound ||
         !plan.possibly_before(s, consumer))
       continue;
-    if (any_compound) return true;
+    // A compound on an unsensed Ivar is itself held until sensing
+    // (awaits_sensing), and the sensing action may be what needs this
+    // precondition: wait for it only when it may really produce the literal.
+    const auto args = plan.args(s);
+    const bool awaits_sensing = std::any_of(
+        args.begin(), args.end(), [&](bb::VarId node) { return plan.bindings().is_ivar(node); });
+    if (any_compound && !awaits_sensing) return true;
     if (!effects) effects = shared_task_effects(plan.task());
     if (effects->may_produce(plan.schema(s), literal.predicate, literal.positive)) return true;
+  }
+  return false;
+}
+
+bool awaits_sensing(const bb::Plan& plan, const knowledge_sources::AgendaEntry& task) {
+  const knowledge_sources::Flaw& flaw = task.flaw();
+  const auto any_ivar = [&](std::span<const bb::VarId> args) {
+    return std::any_of(args.begin(), args.end(),
+                       [&](bb::VarId node) { return plan.bindings().is_ivar(node); });
+  };
+  if (task.flaw_class() == kUnexpandedAction) {
+    const bb::StepId step = flaw.key[0];
+    return step < plan.step_count() && plan.alive(step) && any_ivar(plan.args(step));
   }
   return false;
 }

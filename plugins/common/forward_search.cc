@@ -17,6 +17,8 @@ namespace bb = ipem::blackboard;
 namespace {
 
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+// The schema of the ground actions a lifted goal compiles into.
+constexpr bb::ActionId kGoalAction = kNone;
 
 // Lists of ids stored back to back: list i is items[begin[i], begin[i + 1]).
 class FlatLists {
@@ -73,13 +75,19 @@ bool equalities_hold(const bb::ActionSchema& action, std::span<const bb::ObjectI
 }
 
 // Grounds every relaxed-reachable instance of the non-synthetic actions;
-// false when a positive goal is unreachable even so.
+// false when a positive goal is unreachable even so. A lifted goal (when
+// not null) takes the place of `goals`: one more atom, the goal atom, is
+// the only goal, added by one kGoalAction action per reachable instance of
+// the goal (so a goal state is one step past a state where some instance
+// holds).
 bool ground(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
-            std::span<const GroundGoal> goals, GroundTask& out, std::vector<std::uint32_t>& start) {
+            std::span<const GroundGoal> goals, const LiftedGoal* lifted, GroundTask& out,
+            std::vector<std::uint32_t>& start) {
   const bb::Domain& domain = task.domain;
   const RelaxedExploration exploration = explore_relaxed(task, state);
   const GroundAtomIndex& atoms = exploration.atoms;
-  out.atom_count = atoms.size();
+  const auto goal_atom = static_cast<std::uint32_t>(atoms.size());
+  out.atom_count = atoms.size() + (lifted != nullptr ? 1 : 0);
   for (AtomId id = 0; id < exploration.init_count; ++id) start.push_back(id);
 
   for (const GroundGoal& goal : goals) {
@@ -87,6 +95,7 @@ bool ground(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
     if (goal.positive && !id) return false;
     if (id) (goal.positive ? out.positive_goals : out.negative_goals).push_back(*id);
   }
+  if (lifted != nullptr) out.positive_goals.assign(1, goal_atom);
   sort_unique(out.positive_goals);
   sort_unique(out.negative_goals);
 
@@ -94,9 +103,8 @@ bool ground(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
   for (std::uint32_t atom : out.negative_goals) mentioned_negatively[atom] = true;
   std::vector<std::uint32_t> pos, neg, add, del;
   bb::GroundAtom probe;
-  for (bb::ActionId a = 0; a < domain.actions.size(); ++a) {
-    if (is_synthetic_action(domain, a)) continue;
-    const bb::ActionSchema& action = domain.actions[a];
+  auto add_instances = [&](bb::ActionId a, const bb::ActionSchema& action) {
+    std::size_t instances = 0;
     InstanceEnumerator enumerator(domain, task.problem, action, atoms);
     enumerator.run([&](std::span<const bb::ObjectId> binding) {
       if (!equalities_hold(action, binding)) return true;
@@ -112,6 +120,7 @@ bool ground(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
         const std::optional<AtomId> id = atoms.find(probe);
         if (id) (effect.positive ? add : del).push_back(*id);
       }
+      if (a == kGoalAction) add.push_back(goal_atom);
       for (std::vector<std::uint32_t>* list : {&pos, &neg, &add, &del}) sort_unique(*list);
       // PDDL applies the deletes first: an atom both deleted and added holds.
       std::erase_if(del,
@@ -123,8 +132,20 @@ bool ground(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
       out.negative.add(neg);
       out.adds.add(add);
       out.deletes.add(del);
+      ++instances;
       return true;
     });
+    return instances;
+  };
+  for (bb::ActionId a = 0; a < domain.actions.size(); ++a)
+    if (!is_synthetic_action(domain, a)) add_instances(a, domain.actions[a]);
+  if (lifted != nullptr) {
+    // The goal as a schema without effects: its instances are enumerated
+    // as an action's are, against the relaxed-reachable atoms.
+    bb::ActionSchema goal_schema;
+    goal_schema.parameters.assign(lifted->parameters.begin(), lifted->parameters.end());
+    goal_schema.precondition = *lifted->condition;
+    if (add_instances(kGoalAction, goal_schema) == 0) return false;
   }
 
   out.negation.assign(out.atom_count, kNone);
@@ -379,9 +400,11 @@ std::vector<std::uint32_t> extract_actions(const StateRegistry& registry,
   return actions;
 }
 
+// The plan's steps, the lifted goal's action (the last, if any) left out.
 std::vector<GroundStep> to_steps(const GroundTask& task, std::span<const std::uint32_t> actions) {
   std::vector<GroundStep> plan;
   for (const std::uint32_t a : actions) {
+    if (task.schema[a] == kGoalAction) continue;
     const std::span<const std::uint32_t> binding = task.bindings[a];
     plan.push_back(GroundStep{task.schema[a], {binding.begin(), binding.end()}});
   }
@@ -522,16 +545,14 @@ std::vector<std::uint32_t> eliminate_actions(const GroundTask& task,
   return actions;
 }
 
-}  // namespace
-
-ForwardSearchResult forward_search(const bb::PlanningTask& task,
-                                   std::span<const bb::GroundAtom> state,
-                                   std::span<const GroundGoal> goals,
-                                   const ForwardSearchLimits& limits) {
+// Both forward_search entries: ground goals, or a lifted one when not null.
+ForwardSearchResult search(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
+                           std::span<const GroundGoal> goals, const LiftedGoal* lifted,
+                           const ForwardSearchLimits& limits) {
   ForwardSearchResult result;
   GroundTask ground_task;
   std::vector<std::uint32_t> start;
-  if (!ground(task, state, goals, ground_task, start)) {
+  if (!ground(task, state, goals, lifted, ground_task, start)) {
     result.outcome = ForwardSearchResult::Outcome::kExhausted;
     return result;
   }
@@ -559,7 +580,32 @@ ForwardSearchResult forward_search(const bb::PlanningTask& task,
     }
   }
   result.plan = to_steps(ground_task, best);
+  if (lifted != nullptr) {
+    // The goal action ends every plan: applying it reaches a goal state.
+    const auto goal_action = std::find_if(best.rbegin(), best.rend(), [&](std::uint32_t a) {
+      return ground_task.schema[a] == kGoalAction;
+    });
+    if (goal_action != best.rend()) {
+      const std::span<const std::uint32_t> binding = ground_task.bindings[*goal_action];
+      result.goal_binding.assign(binding.begin(), binding.end());
+    }
+  }
   return result;
+}
+
+}  // namespace
+
+ForwardSearchResult forward_search(const bb::PlanningTask& task,
+                                   std::span<const bb::GroundAtom> state,
+                                   std::span<const GroundGoal> goals,
+                                   const ForwardSearchLimits& limits) {
+  return search(task, state, goals, nullptr, limits);
+}
+
+ForwardSearchResult forward_search(const bb::PlanningTask& task,
+                                   std::span<const bb::GroundAtom> state, const LiftedGoal& goal,
+                                   const ForwardSearchLimits& limits) {
+  return search(task, state, {}, &goal, limits);
 }
 
 }  // namespace ipem::plugins::common

@@ -52,6 +52,18 @@ struct GroundGoal {
   bool positive = true;
 };
 
+// A goal with variables (Problem::goal_parameters): it holds in a state
+// when some instance of the variables (objects fitting their types) meets
+// the condition's equalities and makes every literal true. The search
+// grounds it into one extra ground action per instance whose positive
+// literals are relaxed-reachable, each adding a fresh goal atom, and then
+// looks for that atom: the goal test tries the instances as actions, and
+// h_FF, through h_add's best supporter, prices the cheapest instance.
+struct LiftedGoal {
+  std::span<const blackboard::Parameter> parameters;
+  const blackboard::Condition* condition = nullptr;  // terms index `parameters`
+};
+
 struct ForwardSearchLimits {
   std::size_t max_expansions = 200000;  // states the first, greedy search may expand
   // States the passes after the first plan may expand, together, looking
@@ -79,6 +91,9 @@ struct ForwardSearchResult {
   Outcome outcome = Outcome::kLimit;
   std::vector<GroundStep> plan;  // when kFound: applicable in turn, goals hold at the end
   std::size_t expansions = 0;
+  // A lifted goal's instance that holds at the end (one object per
+  // variable); empty for ground goals.
+  std::vector<blackboard::ObjectId> goal_binding;
 };
 
 // Searches from `state` (the atoms that hold; every other atom is false) for
@@ -87,5 +102,9 @@ ForwardSearchResult forward_search(const blackboard::PlanningTask& task,
                                    std::span<const blackboard::GroundAtom> state,
                                    std::span<const GroundGoal> goals,
                                    const ForwardSearchLimits& limits = {});
+// The same for a goal with variables; goal_binding tells the instance met.
+ForwardSearchResult forward_search(const blackboard::PlanningTask& task,
+                                   std::span<const blackboard::GroundAtom> state,
+                                   const LiftedGoal& goal, const ForwardSearchLimits& limits = {});
 
 }  // namespace ipem::plugins::common

@@ -15,13 +15,17 @@ class IpemStrategy final : public ks::Strategy {
  public:
   explicit IpemStrategy(const ks::OptionValues& options)
       : initial_bound_(static_cast<std::size_t>(options.get_int("initial-step-bound"))),
-        increment_(static_cast<std::size_t>(options.get_int("step-bound-increment"))) {}
+        increment_(static_cast<std::size_t>(options.get_int("step-bound-increment"))),
+        serendipity_(options.get_bool("serendipity")) {}
 
   ks::SearchSettings search_settings() const override {
-    return {ks::SearchRegime::kDepthFirst, initial_bound_, increment_, {}};
+    std::vector<std::string> sources;
+    if (serendipity_) sources.push_back("extend-range.serendipitous=true");
+    return {ks::SearchRegime::kDepthFirst, initial_bound_, increment_, std::move(sources)};
   }
 
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
+    if (common::awaits_sensing(plan, task)) return false;
     return task.flaw_class() != common::kUnsupportedPrecondition ||
            !common::awaits_expansion(plan, task.flaw());
   }
@@ -43,6 +47,7 @@ class IpemStrategy final : public ks::Strategy {
 
   std::size_t initial_bound_;
   std::size_t increment_;
+  bool serendipity_;
 };
 
 }  // namespace
@@ -53,9 +58,11 @@ ks::StrategyInfo ipem_strategy_info() {
       "1.0",
       "The paper's regime (section 3.4): flaw classes in the order unsupported range, "
       "unextended range, timed-out action, unresolved conflict, unsupported precondition, "
-      "unexpanded action, unexecuted action; within a class the flaw with the fewest fixes "
+      "unexpanded action, redundant action, unexecuted action; within a class the flaw with the "
+      "fewest fixes "
       "first; fixes cheapest first (reduce: prior, parallel, new); depth-first search with "
-      "chronological backtracking, made complete by iterative deepening on the plan's size.",
+      "chronological backtracking, made complete by iterative deepening on the plan's size. "
+      "Tasks that would bind an Ivar before it is sensed are held (paper section 5).",
       {ks::int_option("initial-step-bound", 4,
                       "Steps (besides BEGIN and END) the first depth-first iteration may have; "
                       "0 searches without a bound, which may not terminate.",
@@ -63,7 +70,11 @@ ks::StrategyInfo ipem_strategy_info() {
        ks::int_option("step-bound-increment", 2,
                       "How much the step bound grows after an iteration it cut short; 0 stops "
                       "after the first iteration.",
-                      0, 1'000'000)}};
+                      0, 1'000'000),
+       ks::bool_option("serendipity", false,
+                       "Extend ranges from unexecuted steps to the CWD when the world made "
+                       "their proposition true (extend-range.serendipitous); off, as the paper "
+                       "advises (3.3.4), extension only follows an execution.")}};
 }
 
 ks::StrategyFactory ipem_strategy_factory() {

@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "blackboard/plan_names.h"
-#include "plugins/common/literal_match.h"
+#include "plugins/common/threats.h"
 
 namespace ipem::plugins::linearize {
 namespace {
@@ -19,16 +19,13 @@ using knowledge_sources::StepRange;
 constexpr double kOrderCost = 1;
 constexpr double kSeparateCost = 1;
 
-// Steps whose effects are still expected, and so can clobber.
-bool is_clobberer(const bb::Plan& plan, bb::StepId step) {
-  return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
-         plan.state(step) != bb::StepState::kTimedOut;
-}
-
 class Linearize final : public KnowledgeSource {
  public:
   explicit Linearize(const OptionValues& options)
-      : info_(linearize_info()), possible_(options.get_string("codesignation") == "possible") {}
+      : info_(linearize_info()),
+        possible_(options.get_string("codesignation") == "possible"),
+        mode_(possible_ ? common::ThreatCodesignation::kPossible
+                        : common::ThreatCodesignation::kNecessary) {}
 
   const KnowledgeSourceInfo& info() const override { return info_; }
 
@@ -44,7 +41,7 @@ class Linearize final : public KnowledgeSource {
         if (predicate < by_predicate.size()) by_predicate[predicate].push_back(r);
       }
     for (bb::StepId step = steps.first; step < last; ++step) {
-      if (!is_clobberer(plan, step)) continue;
+      if (!common::can_clobber(plan, step)) continue;
       const std::span<const bb::PlanLiteral> effects = plan.effects(step);
       for (std::uint32_t e = 0; e < effects.size(); ++e) {
         if (effects[e].predicate >= by_predicate.size()) continue;
@@ -127,31 +124,16 @@ class Linearize final : public KnowledgeSource {
   };
   static FlawParts flaw_parts(const Flaw& flaw) { return {flaw.key[0], flaw.key[1], flaw.key[2]}; }
 
+  // The shared definition (plugins/common/threats.h), so that execute and
+  // extend-range see exactly the conflicts linearize resolves.
   bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect,
                  bb::RangeId range) const {
-    if (!is_clobberer(plan, clobberer) || !plan.range_alive(range) ||
-        effect >= plan.effects(clobberer).size())
-      return false;
-    const bb::Range& protection = plan.range(range);
-    if (clobberer == protection.producer || clobberer == protection.consumer) return false;
-    const bb::PlanLiteral& clobbering = plan.effects(clobberer)[effect];
-    const bb::PlanLiteral protected_literal = plan.consumed_literal(range);
-    if (clobbering.predicate != protected_literal.predicate ||
-        clobbering.positive == protected_literal.positive ||
-        clobbering.args.size() != protected_literal.args.size())
-      return false;
-    if (!plan.possibly_before(protection.producer, clobberer) ||
-        !plan.possibly_before(clobberer, protection.consumer))
-      return false;
-    const bb::Codesignation& bindings = plan.bindings();
-    return possible_
-               ? common::possibly_codesignate_all(bindings, clobbering.args, protected_literal.args)
-               : common::necessarily_codesignate_all(bindings, clobbering.args,
-                                                     protected_literal.args);
+    return common::threatens(plan, clobberer, effect, range, mode_);
   }
 
   KnowledgeSourceInfo info_;
   bool possible_;
+  common::ThreatCodesignation mode_;
 };
 
 }  // namespace

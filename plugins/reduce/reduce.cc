@@ -49,6 +49,16 @@ bool unsupported(const bb::Plan& plan, bb::StepId consumer, std::uint32_t precon
          !supported(plan, consumer, precondition);
 }
 
+// A new step cannot come before a step that has started (executing) or
+// finished (timed out): those are in the past. Orders it after each of them.
+bool order_after_the_past(bb::Plan& plan, bb::StepId step) {
+  for (bb::StepId past : plan.live_steps())
+    if (past != bb::kBeginStep && past != step && plan.kind(past) == bb::StepKind::kPrimitive &&
+        plan.state(past) != bb::StepState::kUnexecuted && !plan.add_order(past, step))
+      return false;
+  return true;
+}
+
 bool same_kind(const bb::PlanLiteral& a, const bb::PlanLiteral& b) {
   return a.predicate == b.predicate && a.positive == b.positive && a.args.size() == b.args.size();
 }
@@ -159,7 +169,8 @@ class Reduce final : public KnowledgeSource {
       case kNew: {
         if (!new_allowed(plan)) return false;
         const std::optional<bb::StepId> step = plan.add_primitive_step(producer);
-        return step && plan.add_range(*step, effect, consumer, precondition).has_value();
+        return step && order_after_the_past(plan, *step) &&
+               plan.add_range(*step, effect, consumer, precondition).has_value();
       }
       default:
         return false;

@@ -3,7 +3,7 @@ add_dependencies(cli_tests ipem)  # the tests run the built `ipem`
 
 # `ipem plan` end to end: the real binary with the build's plugins, and the
 # test plugins that fail on purpose.
-ipem_add_test(plan_cli_tests SOURCES plan_cli_test.cc plan_cli_errors_test.cc LIBS)
+ipem_add_test(plan_cli_tests SOURCES plan_cli_test.cc plan_cli_errors_test.cc plan_cli_goal_test.cc LIBS)
 target_compile_definitions(plan_cli_tests PRIVATE
   IPEM_THROWING_PLUGIN="$<TARGET_FILE:ipem_plugin_test_throwing>"
   IPEM_SIZE_LIMIT_PLUGIN="$<TARGET_FILE:ipem_plugin_test_size_limit>")
@@ -11,3 +11,13 @@ add_dependencies(plan_cli_tests ipem
   ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand
   ipem_plugin_ipem_strategy ipem_plugin_best_first
   ipem_plugin_test_throwing ipem_plugin_test_size_limit)
+
+# `ipem run`, `ipem demo` and `ipem replay` end to end: the real binary
+# with every plugin an executive loads.
+ipem_add_test(run_cli_tests SOURCES run_cli_test.cc run_cli_errors_test.cc
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(run_cli_tests ipem
+  ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand
+  ipem_plugin_ipem_strategy ipem_plugin_best_first
+  ipem_plugin_excise_range ipem_plugin_extend_range ipem_plugin_excise_timed_out
+  ipem_plugin_excise_redundant ipem_plugin_execute)

@@ -104,7 +104,8 @@ TEST(PlanCliErrors, BadKnowledgeSourceOptionsNameTheSetting) {
   expect_refused(r);
   EXPECT_EQ(r.err,
             "ipem plan: --ks-option 'oracle.depth=3': unknown knowledge source 'oracle' (found: "
-            "expand, linearize, reduce)\n");
+            "excise-range, excise-redundant, excise-timed-out, execute, expand, extend-range, "
+            "linearize, reduce)\n");
 
   r = plan_sussman({"--ks-option", "reduce.depth=3"});
   expect_refused(r);
@@ -121,7 +122,8 @@ TEST(PlanCliErrors, BadKnowledgeSourceOptionsNameTheSetting) {
   r = plan_sussman({"--knowledge-sources", "reduce,oracle"});
   expect_refused(r);
   EXPECT_EQ(r.err,
-            "ipem plan: unknown knowledge source 'oracle' (found: expand, linearize, reduce)\n");
+            "ipem plan: unknown knowledge source 'oracle' (found: excise-range, excise-redundant, "
+            "excise-timed-out, execute, expand, extend-range, linearize, reduce)\n");
 }
 
 TEST(PlanCliErrors, UsageErrorsShowTheUsage) {

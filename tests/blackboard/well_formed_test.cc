@@ -164,6 +164,22 @@ TEST_F(WellFormedTest, IvarsMustNotBeBoundToConstants) {
             Messages{"binding: Ivar argument 1 (?x) of s2 sense(a) is bound to the constant a"});
 }
 
+TEST_F(WellFormedTest, AnIvarTheWorldAnsweredMayBeBoundAndUndoRestoresTheHold) {
+  const StepId sense = *plan_.add_primitive_step(kSense);
+  const VarId ivar = plan_.args(sense)[0];
+  EXPECT_FALSE(plan_.codesignate(ivar, kA)) << "planning must not bind an unsensed Ivar";
+  const std::size_t mark = plan_.mark();
+  ASSERT_TRUE(plan_.settle_ivar(ivar));
+  EXPECT_FALSE(plan_.settle_ivar(ivar)) << "settled once";
+  EXPECT_EQ(plan_.events().back().kind, EventKind::kIvarSettled);
+  ASSERT_TRUE(plan_.codesignate(ivar, kA));
+  EXPECT_EQ(check_well_formed(plan_), Messages{});
+  plan_.undo_to(mark);
+  EXPECT_TRUE(plan_.bindings().is_ivar(ivar));
+  EXPECT_FALSE(plan_.bindings().value(ivar));
+  EXPECT_FALSE(plan_.codesignate(ivar, kA));
+}
+
 TEST_F(WellFormedTest, EveryClassMustDenoteAnObject) {
   const StepId pick = *plan_.add_primitive_step(kPick);
   const VarId gripper = PlanTestAccess::add_raw_variable(

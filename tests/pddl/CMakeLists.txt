@@ -5,6 +5,7 @@ ipem_add_test(pddl_tests
     hierarchy_reader_test.cc
     problem_reader_test.cc
     error_cases_test.cc
+    goal_exists_test.cc
     refusal_test.cc
     robustness_test.cc
     benchmarks_test.cc

@@ -68,7 +68,7 @@ TEST(ProblemReader, PutsConstantsFirstAndMergesRedeclaredOnes) {
 TEST(ProblemReader, RefusesVariablesInGoalsAndInit) {
   EXPECT_EQ(problem_error(kDomain, R"((define (problem p) (:domain d) (:objects b - block)
       (:init (free home)) (:goal (at b ?where))))"),
-            "p.pddl:2:40: variables are not allowed in a goal, found '?where'");
+            "p.pddl:2:40: variables are not allowed in a goal outside 'exists', found '?where'");
   EXPECT_EQ(problem_error(kDomain, R"((define (problem p) (:domain d)
       (:init (free ?p)) (:goal (free home))))"),
             "p.pddl:2:20: variables are not allowed in ':init', found '?p'");

@@ -24,11 +24,11 @@ std::string at_first(const std::string& text, const std::string& needle, std::si
 
 TEST(Refusal, EveryRequirementOutsideTheSubset) {
   for (const std::string r :
-       {":adl", ":conditional-effects", ":universal-preconditions", ":existential-preconditions",
-        ":disjunctive-preconditions", ":quantified-preconditions", ":numeric-fluents", ":fluents",
-        ":durative-actions", ":derived-predicates", ":timed-initial-literals", ":preferences",
-        ":constraints", ":action-costs", ":object-fluents", ":duration-inequalities",
-        ":continuous-effects", ":no-such-requirement"}) {
+       {":adl", ":conditional-effects", ":universal-preconditions", ":disjunctive-preconditions",
+        ":numeric-fluents", ":fluents", ":durative-actions", ":derived-predicates",
+        ":timed-initial-literals", ":preferences", ":constraints", ":action-costs",
+        ":object-fluents", ":duration-inequalities", ":continuous-effects",
+        ":no-such-requirement"}) {
     const std::string text = "(define (domain d) (:requirements :strips " + r + "))";
     EXPECT_EQ(domain_error(text), at_first(text, r) + "unsupported requirement " + r);
   }
@@ -90,11 +90,9 @@ TEST(Refusal, ConstructsInGoalsAndConstraints) {
   const std::string domain =
       "(define (domain d) (:requirements :hierarchy) (:types t) (:predicates (p))"
       " (:task top :parameters (?x - t)) (:action a :parameters () :effect (p)))";
-  for (const Construct& c :
-       std::initializer_list<Construct>{{"exists", "existential quantification"},
-                                        {"always", "trajectory constraint"},
-                                        {"sometime", "trajectory constraint"},
-                                        {"or", "disjunction"}}) {
+  for (const Construct& c : std::initializer_list<Construct>{{"always", "trajectory constraint"},
+                                                             {"sometime", "trajectory constraint"},
+                                                             {"or", "disjunction"}}) {
     const std::string problem =
         "(define (problem p) (:domain d) (:init) (:goal (and (" + c.word + " (p)))))";
     EXPECT_EQ(problem_error(domain, problem),

@@ -1,4 +1,5 @@
-// The three real plugin modules, loaded as the ipem command loads them.
+// The real knowledge-source plugin modules, loaded as the ipem command loads
+// them.
 
 #include <gtest/gtest.h>
 
@@ -6,7 +7,7 @@
 
 #include "knowledge_sources/loader.h"
 #include "knowledge_sources/registry.h"
-#include "tests/plugins/plugin_test_support.h"
+#include "tests/plugins/execution_test_support.h"
 
 namespace ipem::plugins::testing {
 namespace {
@@ -21,7 +22,12 @@ TEST(PluginModules, LoadWithTheSameInfosAsTheStaticBuilds) {
   const std::vector<ModuleCase> cases = {
       {"reduce", "ipem-reduce", reduce::reduce_info()},
       {"linearize", "ipem-linearize", linearize::linearize_info()},
-      {"expand", "ipem-expand", expand::expand_info()}};
+      {"expand", "ipem-expand", expand::expand_info()},
+      {"excise_range", "ipem-excise-range", excise_range::excise_range_info()},
+      {"execute", "ipem-execute", execute::execute_info()},
+      {"excise_timed_out", "ipem-excise-timed-out", excise_timed_out::excise_timed_out_info()},
+      {"extend_range", "ipem-extend-range", extend_range::extend_range_info()},
+      {"excise_redundant", "ipem-excise-redundant", excise_redundant::excise_redundant_info()}};
   ks::Registry registry;
   ks::PluginLoader loader(registry);
   for (const ModuleCase& module : cases) {
@@ -37,7 +43,7 @@ TEST(PluginModules, LoadWithTheSameInfosAsTheStaticBuilds) {
     EXPECT_EQ(registry.knowledge_sources()[*index].info, module.info);
     EXPECT_EQ(registry.plugin_of(registry.knowledge_sources()[*index]).name, module.plugin);
   }
-  ASSERT_EQ(registry.knowledge_sources().size(), 3u);
+  ASSERT_EQ(registry.knowledge_sources().size(), cases.size());
 
   // Instances from the modules find what the static builds find.
   const bb::PlanningTask task = read_example("blocks/domain.pddl", "blocks/sussman.pddl");

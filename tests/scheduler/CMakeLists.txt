@@ -6,3 +6,25 @@ ipem_add_test(scheduler_tests
 target_include_directories(scheduler_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/knowledge_sources)
 target_compile_definitions(scheduler_tests PRIVATE
   IPEM_TEST_PLUGIN_ROOT="${PROJECT_BINARY_DIR}/tests/knowledge_sources/plugins")
+
+ipem_add_test(executive_tests
+  SOURCES executive_test.cc commitment_test.cc
+  LIBS ipem_executive ipem_scenario ipem_plugin_reduce_static ipem_plugin_linearize_static
+       ipem_plugin_expand_static ipem_plugin_excise_range_static ipem_plugin_execute_static
+       ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
+       ipem_plugin_excise_redundant_static ipem_plugin_ipem_strategy_static
+       ipem_plugin_best_first_static)
+target_include_directories(executive_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+# The executive against random simulated worlds, seed by seed: invariants
+# after every cycle and determinism. Fewer seeds under sanitizers.
+ipem_add_test(executive_property_tests
+  SOURCES executive_property_test.cc
+  LIBS ipem_executive ipem_scheduler ipem_scenario ipem_sim ipem_pddl
+       ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
+       ipem_plugin_excise_range_static ipem_plugin_extend_range_static
+       ipem_plugin_excise_timed_out_static ipem_plugin_excise_redundant_static
+       ipem_plugin_execute_static ipem_plugin_ipem_strategy_static ipem_plugin_best_first_static)
+if(IPEM_SANITIZE)
+  target_compile_definitions(executive_property_tests PRIVATE IPEM_TEST_SANITIZED=1)
+endif()

@@ -4,6 +4,7 @@ ipem_add_test(solution_tests
     htn_plan_reader_test.cc
     plan_writer_test.cc
     validator_test.cc
+    goal_variables_validator_test.cc
     hierarchy_validator_test.cc
     grounding_test.cc
     grounding_search_test.cc

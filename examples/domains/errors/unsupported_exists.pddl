@@ -1,4 +1,4 @@
-; Existential quantification is refused, also without :existential-preconditions.
+; Existential quantification in an action precondition is refused (only a goal may say exists).
 (define (domain blocks)
   (:requirements :strips :typing)
   (:types block location - place)

@@ -1,0 +1,67 @@
+#include "plugins/common/threats.h"
+
+#include "plugins/common/literal_match.h"
+
+namespace ipem::plugins::common {
+
+namespace bb = ipem::blackboard;
+
+bool can_clobber(const bb::Plan& plan, bb::StepId step) {
+  return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
+         plan.state(step) != bb::StepState::kTimedOut;
+}
+
+bool literal_clobbers(const bb::Codesignation& bindings, const bb::PlanLiteral& effect,
+                      const bb::PlanLiteral& protected_literal, ThreatCodesignation mode) {
+  if (effect.predicate != protected_literal.predicate ||
+      effect.positive == protected_literal.positive ||
+      effect.args.size() != protected_literal.args.size())
+    return false;
+  return mode == ThreatCodesignation::kPossible
+             ? possibly_codesignate_all(bindings, effect.args, protected_literal.args)
+             : necessarily_codesignate_all(bindings, effect.args, protected_literal.args);
+}
+
+bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect, bb::RangeId range,
+               ThreatCodesignation mode) {
+  if (!can_clobber(plan, clobberer) || !plan.range_alive(range) ||
+      effect >= plan.effects(clobberer).size())
+    return false;
+  const bb::Range& protection = plan.range(range);
+  if (clobberer == protection.producer || clobberer == protection.consumer) return false;
+  // The cheap literal test first: most effects have another predicate.
+  if (!literal_clobbers(plan.bindings(), plan.effects(clobberer)[effect],
+                        plan.consumed_literal(range), mode))
+    return false;
+  return plan.possibly_before(protection.producer, clobberer) &&
+         plan.possibly_before(clobberer, protection.consumer);
+}
+
+namespace {
+
+bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode) {
+  if (!plan.range_alive(range)) return false;
+  for (bb::StepId step = 0; step < plan.step_count(); ++step) {
+    if (!can_clobber(plan, step)) continue;
+    for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
+      if (threatens(plan, step, e, range, mode)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignation mode) {
+  if (!plan.alive(step)) return false;
+  if (can_clobber(plan, step))
+    for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
+      for (bb::RangeId r = 0; r < plan.range_count(); ++r)
+        if (threatens(plan, step, e, r, mode)) return true;
+  for (bb::RangeId r : plan.ranges_produced_by(step))
+    if (range_threatened(plan, r, mode)) return true;
+  for (bb::RangeId r : plan.ranges_consumed_by(step))
+    if (range_threatened(plan, r, mode)) return true;
+  return false;
+}
+
+}  // namespace ipem::plugins::common

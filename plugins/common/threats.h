@@ -1,0 +1,48 @@
+#pragma once
+// The clobbering test of paper 3.2.2 (an unresolved conflict), shared by the
+// knowledge sources that must agree on what a threat is: linearize finds and
+// resolves threats, execute refuses to start a step involved in one, and
+// extend-range refuses an extension that would create one.
+//
+// A step A threatens a live range R protecting literal L (producer P,
+// consumer C) through its effect E when A can clobber (can_clobber), A is
+// neither P nor C (a step's own precondition/effect pairs are no threats),
+// A is possibly after P and possibly before C, and E clobbers L
+// (literal_clobbers): same predicate and arity, opposite sign, and atoms that
+// necessarily codesignate (the paper's narrow definition) or, with
+// ThreatCodesignation::kPossible, possibly do (TWEAK's). For a closed-world
+// range (L = not p(...), BEGIN supporting it because p(...) is absent from
+// the CWD) the clobber is a positive effect p(...).
+
+#include <cstdint>
+
+#include "blackboard/codesignation.h"
+#include "blackboard/plan.h"
+
+namespace ipem::plugins::common {
+
+enum class ThreatCodesignation : std::uint8_t { kNecessary, kPossible };
+
+// A step whose effects are still expected and so can clobber: a live
+// primitive step that has not timed out. An executing step still predicts
+// its effects (paper 3.3); a timed-out one expects nothing more.
+bool can_clobber(const blackboard::Plan& plan, blackboard::StepId step);
+
+// Whether `effect` undoes `protected_literal` under `bindings` (see above).
+// Takes the bindings apart from the plan so that a knowledge source can ask
+// about bindings it is only considering (a copy with other constraints).
+bool literal_clobbers(const blackboard::Codesignation& bindings,
+                      const blackboard::PlanLiteral& effect,
+                      const blackboard::PlanLiteral& protected_literal, ThreatCodesignation mode);
+
+// Whether effect `effect` of `clobberer` threatens live range `range` (the
+// unresolved-conflict flaw of linearize). False for bad indices.
+bool threatens(const blackboard::Plan& plan, blackboard::StepId clobberer, std::uint32_t effect,
+               blackboard::RangeId range, ThreatCodesignation mode);
+
+// Whether `step` takes part in some threat: as the clobberer, or as the
+// producer or consumer of the threatened range.
+bool involved_in_threat(const blackboard::Plan& plan, blackboard::StepId step,
+                        ThreatCodesignation mode);
+
+}  // namespace ipem::plugins::common

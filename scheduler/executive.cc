@@ -1,0 +1,466 @@
+#include "scheduler/executive.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include "blackboard/plan_names.h"
+
+namespace ipem::scheduler {
+
+namespace bb = ipem::blackboard;
+namespace ks = ipem::knowledge_sources;
+using knowledge_sources::SearchRegime;
+
+namespace {
+
+bool synthetic(const bb::Domain& domain, bb::ActionId action) {
+  return action < domain.actions.size() &&
+         domain.symbols.name(domain.actions[action].name).starts_with("__");
+}
+
+std::string atom_text(const bb::PlanningTask& task, const bb::GroundAtom& atom) {
+  const bb::Domain& domain = task.domain;
+  std::string out = "(" + domain.symbols.name(domain.predicates[atom.predicate].name);
+  for (bb::ObjectId object : atom.args)
+    out += " " + domain.symbols.name(task.problem.objects[object].name);
+  return out + ")";
+}
+
+}  // namespace
+
+Executive::Executive(const bb::PlanningTask& task, std::vector<ks::GuardedKnowledgeSource> sources,
+                     StrategyHandle strategy, sim::Effector& effector, ExecutiveOptions options)
+    : task_(&task),
+      sources_(std::move(sources)),
+      strategy_(std::move(strategy)),
+      effector_(&effector),
+      options_(std::move(options)) {
+  if (sources_.empty()) throw std::invalid_argument("the executive needs a knowledge source");
+  if (!strategy_.strategy) throw std::invalid_argument("the executive needs a strategy");
+  options_.scheduler.pause_at_commitments = true;
+  options_.scheduler.wait_when_only_held = true;
+  options_.scheduler.describe_decisions = true;
+  options_.scheduler.backtrack_over_commitments = options_.policy == BacktrackPolicy::kCarryOn;
+  for (const bb::GroundAtom& atom : task.problem.init) believed_.insert(atom);
+  plan_ = std::make_unique<bb::Plan>(task);
+  make_scheduler();
+}
+
+Executive::~Executive() = default;
+
+void Executive::make_scheduler() {
+  scheduler_ = std::make_unique<Scheduler>(*plan_, sources_, strategy_, options_.scheduler);
+  std::optional<std::chrono::steady_clock::time_point> deadline;
+  if (options_.budget.time)
+    deadline = wall_start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 *options_.budget.time);
+  try {
+    strategy_.strategy->begin_run(deadline);
+  } catch (const std::exception& e) {
+    stopped_message_ = "plugin '" + strategy_.plugin + "', strategy '" + strategy_.name +
+                       "', begin_run: " + e.what();
+  } catch (...) {
+    stopped_message_ = "plugin '" + strategy_.plugin + "', strategy '" + strategy_.name +
+                       "', begin_run: an exception that is not a std::exception";
+  }
+}
+
+void Executive::emit(TraceEvent event) {
+  event.time = effector_->now();
+  event.cycle = cycle_;
+  if (auto logger = spdlog::get("ipem"))
+    logger->debug("t={} cycle {} {}: {}", event.time, event.cycle, to_string(event.kind),
+                  event.text);
+  if (options_.on_event) options_.on_event(event);
+}
+
+void Executive::emit(TraceEvent::Kind kind, std::string text) {
+  TraceEvent event;
+  event.kind = kind;
+  event.text = std::move(text);
+  emit(std::move(event));
+}
+
+void Executive::emit_path() {
+  for (DecisionRecord& record : scheduler_->path()) {
+    TraceEvent event;
+    event.kind = TraceEvent::Kind::kDecision;
+    event.text = record.flaw_class + " " + record.flaw + " -> " + record.fix_kind;
+    event.decision = std::move(record);
+    emit(std::move(event));
+  }
+}
+
+std::string Executive::ground_action_text(const sim::GroundAction& action) const {
+  const bb::Domain& domain = task_->domain;
+  std::string out = "(" + domain.symbols.name(domain.actions[action.action].name);
+  for (const std::optional<bb::ObjectId>& arg : action.args)
+    out += " " + (arg ? domain.symbols.name(task_->problem.objects[*arg].name) : std::string("?"));
+  return out + ")";
+}
+
+ExecutionResult Executive::finish(ExecutionOutcome outcome, std::string message) {
+  emit_path();
+  result_.outcome = outcome;
+  result_.message = std::move(message);
+  result_.time = effector_->now();
+  result_.cycles = cycle_;
+  emit(TraceEvent::Kind::kDone, std::string(to_string(outcome)) + ": " + result_.message);
+  return result_;
+}
+
+std::optional<ExecutionResult> Executive::check_limits() {
+  if (!stopped_message_.empty()) return finish(ExecutionOutcome::kStopped, stopped_message_);
+  if (auto failure = effector_->failure())
+    return finish(ExecutionOutcome::kStopped, "the effector failed: " + *failure);
+  const Budget& budget = options_.budget;
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - wall_start_;
+  if (budget.time && elapsed >= *budget.time) {
+    std::ostringstream message;
+    message << "the time limit of " << budget.time->count() << " s ran out";
+    return finish(ExecutionOutcome::kBudget, message.str());
+  }
+  if (budget.cycles && cycle_ >= *budget.cycles)
+    return finish(ExecutionOutcome::kBudget,
+                  "the step limit of " + std::to_string(*budget.cycles) + " cycles ran out");
+  if (budget.memory_bytes && cycle_ % 16 == 0 && current_resident_bytes() > *budget.memory_bytes)
+    return finish(
+        ExecutionOutcome::kBudget,
+        "the memory limit of " + std::to_string(*budget.memory_bytes >> 20) + " MiB was reached");
+  if (options_.horizon && effector_->now() > *options_.horizon) {
+    std::ostringstream message;
+    message << "the simulated time passed the horizon " << *options_.horizon
+            << " before the goals were achieved";
+    return finish(ExecutionOutcome::kHorizon, message.str());
+  }
+  return std::nullopt;
+}
+
+ExecutionResult Executive::run() {
+  wall_start_ = std::chrono::steady_clock::now();
+  clock_start_ = effector_->now();
+  if (options_.budget.time) make_scheduler();  // begin_run needs the deadline from now
+  take_in(effector_->advance_until(effector_->now()));
+  while (true) {
+    if (std::optional<ExecutionResult> done = check_limits()) return *done;
+    if (options_.before_cycle) {
+      options_.before_cycle(*plan_, effector_->now());
+      take_in(effector_->advance_until(effector_->now()));
+    }
+    ++cycle_;
+    const RunStatus status = scheduler_->step();
+    if (scheduler_->take_crossed_commitment()) {
+      emit(TraceEvent::Kind::kBacktracked,
+           "backtracked past a commitment; the world's changes since are posted again");
+      resync();
+    }
+    if (options_.after_cycle) options_.after_cycle(*plan_, cycle_, effector_->now());
+    switch (status) {
+      case RunStatus::kRunning:
+        if (options_.realtime) {
+          const std::chrono::duration<double> elapsed =
+              std::chrono::steady_clock::now() - wall_start_;
+          advance_to(
+              std::max(effector_->now(), clock_start_ + elapsed.count() * options_.realtime_speed));
+        } else if (options_.cycle_time > 0) {
+          advance_to(effector_->now() + options_.cycle_time);
+        }
+        break;
+      case RunStatus::kCommitment:
+        handle_commitment();
+        break;
+      case RunStatus::kSolved:
+        if (goals_achieved())
+          return finish(ExecutionOutcome::kGoalsAchieved,
+                        "the goals hold in the world and the plan is done");
+        if (!wait_for_world())
+          return finish(ExecutionOutcome::kUnreachable,
+                        "the plan has no flaw left, but its actions can never be executed "
+                        "(is a knowledge source of class unexecuted-action loaded?)");
+        break;
+      case RunStatus::kWaiting:
+        emit(TraceEvent::Kind::kWaiting, scheduler_->status_message());
+        if (!wait_for_world())
+          return finish(ExecutionOutcome::kUnreachable,
+                        "every flaw left is on hold and nothing the world will still do can "
+                        "release it (" +
+                            scheduler_->status_message() + ")");
+        break;
+      case RunStatus::kNoSolution: {
+        const std::string why = scheduler_->status_message();
+        if (restarted_once_ && observation_serial_ == serial_at_restart_)
+          return finish(ExecutionOutcome::kUnreachable,
+                        "no plan reaches the goals from what is known of the world: " + why);
+        if (result_.restarts >= options_.max_restarts)
+          return finish(
+              ExecutionOutcome::kUnreachable,
+              "no plan after " + std::to_string(result_.restarts) + " fresh starts: " + why);
+        emit(TraceEvent::Kind::kRestarted, "starting afresh with the same goals: " + why);
+        restart();
+        break;
+      }
+      case RunStatus::kStopped:
+        return finish(ExecutionOutcome::kStopped, scheduler_->status_message());
+      case RunStatus::kTimeLimit:
+      case RunStatus::kStepLimit:
+      case RunStatus::kMemoryLimit:
+        break;  // step() checks no budget; the loop does above
+    }
+  }
+}
+
+void Executive::restart() {
+  emit_path();
+  ++result_.restarts;
+  restarted_once_ = true;
+  serial_at_restart_ = observation_serial_;
+  // The old scheduler refers to the old plan: it goes first. The running
+  // executions' steps were the old plan's; the new one has none of them.
+  scheduler_.reset();
+  for (auto& [id, running] : running_) running.step = bb::kNoStep;
+  plan_ = std::make_unique<bb::Plan>(*task_);
+  resync();
+  make_scheduler();
+}
+
+void Executive::resync() {
+  const std::size_t mark = plan_->mark();
+  for (bb::CwdFactId fact = 0; fact < plan_->cwd_slot_count(); ++fact)
+    if (plan_->cwd_fact_alive(fact) && !believed_.contains(plan_->cwd_fact(fact))) {
+      const bb::GroundAtom atom = plan_->cwd_fact(fact);
+      plan_->remove_cwd_fact(atom);
+    }
+  for (const bb::GroundAtom& atom : believed_)
+    if (!plan_->in_cwd(atom)) plan_->add_cwd_fact(atom);
+  // Backtracking may have undone an execution the world is still carrying
+  // out: the step is executing whatever the search thinks.
+  for (auto& [id, running] : running_) {
+    if (running.step == bb::kNoStep || !plan_->alive(running.step)) {
+      running.step = bb::kNoStep;
+      continue;
+    }
+    if (plan_->state(running.step) == bb::StepState::kUnexecuted) {
+      std::vector<bb::RangeId> consumed(plan_->ranges_consumed_by(running.step).begin(),
+                                        plan_->ranges_consumed_by(running.step).end());
+      for (bb::RangeId range : consumed) plan_->remove_range(range);
+      plan_->set_step_state(running.step, bb::StepState::kExecuting);
+    }
+  }
+  if (scheduler_ && plan_->mark() != mark) scheduler_->rebase(mark);
+}
+
+void Executive::take_in(const std::vector<sim::Observation>& observations) {
+  const std::size_t mark = plan_->mark();
+  // The decisions that made the plan so far, reported before the world's
+  // changes become part of the root the search goes on from.
+  bool path_emitted = false;
+  const auto before_change = [&] {
+    if (!path_emitted) emit_path();
+    path_emitted = true;
+  };
+  const auto time_out = [&](std::map<sim::ExecutionId, Running>::iterator it, std::string why) {
+    const bb::StepId step = it->second.step;
+    TraceEvent event;
+    event.kind = TraceEvent::Kind::kTimedOut;
+    event.execution = it->first;
+    event.step = step;
+    event.text = it->second.action + " " + why;
+    if (step != bb::kNoStep && plan_->alive(step) &&
+        plan_->state(step) == bb::StepState::kExecuting) {
+      before_change();
+      plan_->set_step_state(step, bb::StepState::kTimedOut);
+    }
+    running_.erase(it);
+    emit(std::move(event));
+  };
+  for (const sim::Observation& observation : observations) {
+    TraceEvent event;
+    event.observation = observation;
+    event.execution = observation.execution;
+    const auto running =
+        observation.execution ? running_.find(*observation.execution) : running_.end();
+    const std::string cause =
+        running != running_.end() ? " (by " + running->second.action + ")" : " (exogenous)";
+    switch (observation.kind) {
+      case sim::Observation::Kind::kFactAdded:
+      case sim::Observation::Kind::kFactDeleted: {
+        const bool added = observation.kind == sim::Observation::Kind::kFactAdded;
+        ++observation_serial_;
+        ++result_.observations;
+        before_change();
+        if (added) {
+          believed_.insert(observation.fact);
+          plan_->add_cwd_fact(observation.fact);
+        } else {
+          believed_.erase(observation.fact);
+          plan_->remove_cwd_fact(observation.fact);
+        }
+        event.kind = TraceEvent::Kind::kObserved;
+        event.text = (added ? "+" : "-") + atom_text(*task_, observation.fact) + cause;
+        emit(std::move(event));
+        break;
+      }
+      case sim::Observation::Kind::kSensed: {
+        event.kind = TraceEvent::Kind::kSensed;
+        std::string values;
+        for (bb::ObjectId object : observation.bindings)
+          values += " " + task_->domain.symbols.name(task_->problem.objects[object].name);
+        event.text = "sensed" + values + cause;
+        // The world answered the step's Ivars: ordinary variables from now
+        // on, which the range from the answer in the CWD will bind.
+        if (running != running_.end() && running->second.step != bb::kNoStep &&
+            plan_->alive(running->second.step)) {
+          const bb::StepId step = running->second.step;
+          const auto& ivars = task_->domain.actions[plan_->schema(step)].ivars;
+          for (std::uint32_t parameter : ivars)
+            if (parameter < plan_->args(step).size() &&
+                plan_->bindings().declared_ivar(plan_->args(step)[parameter])) {
+              before_change();
+              plan_->settle_ivar(plan_->args(step)[parameter]);
+            }
+        }
+        emit(std::move(event));
+        break;
+      }
+      case sim::Observation::Kind::kFinished:
+      case sim::Observation::Kind::kFailed: {
+        const bool finished = observation.kind == sim::Observation::Kind::kFinished;
+        event.kind = finished ? TraceEvent::Kind::kFinished : TraceEvent::Kind::kFailed;
+        event.text = (running != running_.end() ? running->second.action : std::string("?")) +
+                     (finished ? " finished" : " failed: " + observation.reason);
+        if (running != running_.end()) event.step = running->second.step;
+        emit(std::move(event));
+        // Nothing more will come of it: it times out now (paper 3.3.3).
+        if (running != running_.end())
+          time_out(running, finished ? "timed out: it finished" : "timed out: it failed");
+        break;
+      }
+    }
+  }
+  // Executions that outlived their time-out: whatever they did is done.
+  for (auto it = running_.begin(); it != running_.end();) {
+    auto next = std::next(it);
+    if (it->second.deadline <= effector_->now()) {
+      effector_->cancel(it->first);
+      time_out(it, "timed out: no end reported by its time-out");
+    }
+    it = next;
+  }
+  if (plan_->mark() != mark) scheduler_->rebase(mark);
+}
+
+void Executive::advance_to(sim::Time until) {
+  if (until < effector_->now()) until = effector_->now();
+  if (options_.realtime) {
+    const auto due =
+        wall_start_ +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>((until - clock_start_) / options_.realtime_speed));
+    std::this_thread::sleep_until(due);
+  }
+  take_in(effector_->advance_until(until));
+}
+
+bool Executive::wait_for_world() {
+  std::optional<sim::Time> next = effector_->next_event_time();
+  for (const auto& [id, running] : running_)
+    if (!next || running.deadline < *next) next = running.deadline;
+  if (!next) return false;
+  if (options_.horizon && *next > *options_.horizon) {
+    // Nothing happens before the horizon: jump just past it to end there.
+    advance_to(std::nextafter(*options_.horizon, *options_.horizon + 1));
+    return true;
+  }
+  advance_to(*next);
+  return true;
+}
+
+void Executive::handle_commitment() {
+  const PendingCommitment& pending = *scheduler_->pending_commitment();
+  if (pending.record.flaw_class == kUnexecutedActionClass && effector_->free_effectors() == 0) {
+    // Every effector is busy: the world moves first. If it cannot, the
+    // action never will run.
+    if (!wait_for_world()) stopped_message_ = "every effector is busy and nothing frees one";
+    return;
+  }
+  if (options_.cycle_time > 0 && !options_.realtime) {
+    // Deciding took a cycle too: the world may have changed before the
+    // commitment is carried out, and then the plan is reconsidered first.
+    const std::size_t mark = plan_->mark();
+    advance_to(effector_->now() + options_.cycle_time);
+    if (plan_->mark() != mark) return;
+  }
+  emit_path();
+  const DecisionRecord record = pending.record;
+  const std::size_t mark = plan_->mark();
+  const RunStatus status = scheduler_->commit();
+  if (status != RunStatus::kRunning) return;  // the loop reads it from the next step()
+  ++result_.commitments;
+  TraceEvent event;
+  event.kind = TraceEvent::Kind::kCommitment;
+  event.text = record.flaw_class + " " + record.flaw + " -> " + record.fix_kind;
+  event.decision = record;
+  emit(std::move(event));
+  start_executions(mark);
+}
+
+void Executive::start_executions(std::size_t since_mark) {
+  std::vector<bb::StepId> started;
+  for (std::size_t i = since_mark; i < plan_->events().size(); ++i) {
+    const bb::Event& event = plan_->events()[i];
+    if (event.kind == bb::EventKind::kStepStateChanged &&
+        event.new_state == bb::StepState::kExecuting)
+      started.push_back(event.step);
+  }
+  const std::size_t mark = plan_->mark();
+  for (bb::StepId step : started) {
+    const bb::ActionId action = plan_->schema(step);
+    if (synthetic(task_->domain, action)) {
+      plan_->set_step_state(step, bb::StepState::kTimedOut);
+      continue;
+    }
+    sim::GroundAction ground{action, {}};
+    const bb::Codesignation& bindings = plan_->bindings();
+    for (bb::VarId node : plan_->args(step)) {
+      std::optional<bb::ObjectId> object = bindings.value(node);
+      if (!object && !bindings.is_ivar(node) && bindings.domain_size(node) == 1)
+        object = bindings.domain(node).front();
+      ground.args.push_back(object);
+    }
+    const std::string text = ground_action_text(ground);
+    const sim::StartResult result = effector_->start(ground);
+    if (!result.started()) {
+      stopped_message_ = "the effector refused to start " + text + ": " + result.message;
+      return;
+    }
+    ++result_.executions;
+    running_[result.execution] = Running{step, effector_->now() + effector_->timeout(action), text};
+    TraceEvent event;
+    event.kind = TraceEvent::Kind::kStarted;
+    event.execution = result.execution;
+    event.step = step;
+    event.text = text + " on effector " + std::to_string(result.effector);
+    emit(std::move(event));
+  }
+  if (plan_->mark() != mark) scheduler_->rebase(mark);
+}
+
+bool Executive::goals_achieved() const {
+  const std::vector<bb::StepId> live = plan_->live_steps();
+  if (live.size() != 2) return false;  // steps still to execute or to time out
+  const std::size_t goals = plan_->preconditions(bb::kEndStep).size();
+  std::vector<bool> supported(goals, false);
+  for (bb::RangeId range : plan_->ranges_consumed_by(bb::kEndStep))
+    if (plan_->range_alive(range) && plan_->range(range).producer == bb::kBeginStep &&
+        !plan_->range_unsupported(range))
+      supported[plan_->range(range).precondition] = true;
+  return std::all_of(supported.begin(), supported.end(), [](bool s) { return s; });
+}
+
+}  // namespace ipem::scheduler

@@ -1,0 +1,116 @@
+#pragma once
+// Runs the Executive on a scenario with every shipped plugin linked
+// statically, recording the trace, for the executive tests.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "blackboard/plan.h"
+#include "knowledge_sources/registry.h"
+#include "plugins/common/method_preconditions.h"
+#include "scheduler/executive.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
+
+IPEM_DECLARE_STATIC_PLUGIN(reduce);
+IPEM_DECLARE_STATIC_PLUGIN(linearize);
+IPEM_DECLARE_STATIC_PLUGIN(expand);
+IPEM_DECLARE_STATIC_PLUGIN(excise_range);
+IPEM_DECLARE_STATIC_PLUGIN(execute);
+IPEM_DECLARE_STATIC_PLUGIN(excise_timed_out);
+IPEM_DECLARE_STATIC_PLUGIN(extend_range);
+IPEM_DECLARE_STATIC_PLUGIN(excise_redundant);
+IPEM_DECLARE_STATIC_PLUGIN(ipem_strategy);
+IPEM_DECLARE_STATIC_PLUGIN(best_first);
+
+namespace ipem::scheduler::testing {
+
+inline std::filesystem::path scenario_path(const std::string& name) {
+  return std::filesystem::path(IPEM_SOURCE_DIR) / "examples" / "scenarios" / name;
+}
+
+struct ExecutiveRun {
+  sim::Scenario scenario;
+  blackboard::PlanningTask task;  // prepared, as `ipem run` does
+  knowledge_sources::Registry registry;
+  std::unique_ptr<sim::Simulator> simulator;
+  std::unique_ptr<Executive> executive;
+  std::vector<TraceEvent> trace;
+  ExecutionResult result;
+
+  // `configure` may change the options before the executive is made.
+  ExecutiveRun(sim::Scenario read, const std::string& strategy,
+               std::vector<std::string> strategy_settings = {}, ExecutiveOptions options = {})
+      : scenario(std::move(read)), task(*scenario.task) {
+    plugins::common::prepare_hierarchical_task(task);
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(reduce)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(linearize)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(expand)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_range)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(execute)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_timed_out)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(extend_range)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_redundant)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(ipem_strategy)());
+    registry.register_static(IPEM_STATIC_PLUGIN_INFO(best_first)());
+    std::shared_ptr<const knowledge_sources::Strategy> chosen =
+        registry.create_strategy(*registry.find_strategy(strategy), strategy_settings);
+    const knowledge_sources::SearchSettings settings = chosen->search_settings();
+    std::vector<knowledge_sources::GuardedKnowledgeSource> sources;
+    for (std::uint32_t index = 0; index < registry.knowledge_sources().size(); ++index) {
+      const std::string& name = registry.knowledge_sources()[index].info.name;
+      std::vector<std::string> own;
+      for (const std::string& setting : settings.knowledge_source_settings)
+        if (setting.rfind(name + ".", 0) == 0) own.push_back(setting.substr(name.size() + 1));
+      sources.push_back(knowledge_sources::make_guarded_knowledge_source(registry, index, own));
+    }
+    simulator = std::make_unique<sim::Simulator>(*scenario.task, scenario.settings);
+    if (options.cycle_time == 0 && scenario.cycle_time) options.cycle_time = *scenario.cycle_time;
+    if (!options.horizon) options.horizon = scenario.horizon;
+    if (!options.budget.cycles) options.budget.cycles = 20000;
+    options.on_event = [this](const TraceEvent& event) { trace.push_back(event); };
+    executive = std::make_unique<Executive>(task, std::move(sources),
+                                            StrategyHandle{chosen, strategy, "test"}, *simulator,
+                                            std::move(options));
+  }
+
+  ExecutionResult& run() { return result = executive->run(); }
+
+  // "kind: text" per event, for failure messages and order checks.
+  std::vector<std::string> lines() const {
+    std::vector<std::string> out;
+    for (const TraceEvent& event : trace)
+      out.push_back(std::string(to_string(event.kind)) + ": " + event.text);
+    return out;
+  }
+  std::string dump() const {
+    std::string out;
+    for (const std::string& line : lines()) out += line + "\n";
+    return out;
+  }
+};
+
+// One expected event: its kind, and fragments its text must contain.
+struct Expected {
+  TraceEvent::Kind kind;
+  std::vector<std::string> fragments;
+};
+
+// The index just after the first event at or after `from` that matches;
+// trace.size() + 1 when none does.
+inline std::size_t find_event(const std::vector<TraceEvent>& trace, std::size_t from,
+                              const Expected& expected) {
+  for (std::size_t i = from; i < trace.size(); ++i) {
+    if (trace[i].kind != expected.kind) continue;
+    bool all = true;
+    for (const std::string& fragment : expected.fragments)
+      all = all && trace[i].text.find(fragment) != std::string::npos;
+    if (all) return i + 1;
+  }
+  return trace.size() + 1;
+}
+
+}  // namespace ipem::scheduler::testing
