@@ -14,7 +14,9 @@ add_library(ipem_plugins_common STATIC
   relaxed_plan.cc
   task_costs.cc
   task_effects.cc
+  step_excision.cc
   threats.cc
   heuristics.cc
 )
-target_link_libraries(ipem_plugins_common PUBLIC ipem_blackboard)
+# ipem_plugin_api: step_excision.cc defines a KnowledgeSource.
+target_link_libraries(ipem_plugins_common PUBLIC ipem_blackboard ipem_plugin_api)

@@ -1,24 +1,16 @@
 #include "plugins/excise_redundant/excise_redundant.h"
 
 #include <algorithm>
-#include <sstream>
-
-#include "blackboard/plan_names.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
+#include "plugins/common/step_excision.h"
 
 namespace ipem::plugins::excise_redundant {
 namespace {
 
 namespace bb = ipem::blackboard;
-using knowledge_sources::Fix;
-using knowledge_sources::Flaw;
-using knowledge_sources::KnowledgeSource;
 using knowledge_sources::KnowledgeSourceInfo;
 using knowledge_sources::OptionValues;
-using knowledge_sources::StepRange;
-
-constexpr double kExciseCost = 0;
 
 bool in_task_network(const bb::Plan& plan, bb::StepId step) {
   const std::span<const bb::StepId> network = plan.network_steps();
@@ -39,44 +31,6 @@ bool redundant(const bb::Plan& plan, bb::StepId step) {
          !common::is_synthetic_action(plan.domain(), plan.schema(step));
 }
 
-class ExciseRedundant final : public KnowledgeSource {
- public:
-  ExciseRedundant() : info_(excise_redundant_info()) {}
-
-  const KnowledgeSourceInfo& info() const override { return info_; }
-
-  void detect(const bb::Plan& plan, StepRange steps, std::vector<Flaw>& out) const override {
-    const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
-    for (bb::StepId step = steps.first; step < last; ++step)
-      if (redundant(plan, step)) out.push_back(Flaw{0, {step, 0, 0, 0}});
-  }
-
-  std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
-    if (!redundant(plan, flaw.key[0])) return {};
-    return {Fix{kExcise, {flaw.key[0]}, true, kExciseCost}};
-  }
-
-  bool apply(bb::Plan& plan, const Flaw& flaw, const Fix& fix) const override {
-    const bb::StepId step = flaw.key[0];
-    if (fix.kind != kExcise || fix.data[0] != step || !redundant(plan, step)) return false;
-    return plan.remove_step(step);
-  }
-
-  std::string describe(const bb::Plan& plan, const Flaw& flaw) const override {
-    std::ostringstream out;
-    out << "redundant action ";
-    if (flaw.key[0] < plan.step_count()) {
-      out << bb::PlanNamer(plan).labelled_step(flaw.key[0]);
-    } else {
-      out << "s" << flaw.key[0];
-    }
-    return out.str();
-  }
-
- private:
-  KnowledgeSourceInfo info_;
-};
-
 }  // namespace
 
 KnowledgeSourceInfo excise_redundant_info() {
@@ -96,7 +50,10 @@ KnowledgeSourceInfo excise_redundant_info() {
 }
 
 knowledge_sources::KnowledgeSourceFactory excise_redundant_factory() {
-  return [](const OptionValues&) { return std::make_unique<ExciseRedundant>(); };
+  return [](const OptionValues&) {
+    return common::make_step_excision(excise_redundant_info(), &redundant,
+                                      /*backtrackable=*/true, "redundant action");
+  };
 }
 
 }  // namespace ipem::plugins::excise_redundant

@@ -224,5 +224,45 @@ TEST(RunCliErrors, UnwritableOutputsAreReported) {
   fs::remove(file);
 }
 
+// A knowledge source that throws stops the run cleanly, named, exit 2;
+// the trace written so far stays (nothing observed is lost).
+TEST(RunCliErrors, AThrowingPluginStopsTheRunNamingPluginAndCall) {
+  const std::string trace = temp_path("throwing.jsonl");
+  const Result r = ipem({"run", scenario("figure1.scenario"), "--plugins", IPEM_THROWING_PLUGIN,
+                         "--ks-option", "throwing.throw-in=detect", "--trace", trace});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "ipem run: stopped: plugin 'ipem-test-throwing', knowledge source "
+                       "'throwing', detect: deliberate failure in detect"))
+      << r.err;
+  EXPECT_FALSE(contains(r.err, "internal error")) << r.err;
+  const std::vector<json> lines = read_trace(trace);
+  ASSERT_GE(lines.size(), 2u);
+  EXPECT_EQ(lines.back()["type"], "result");
+  EXPECT_EQ(lines.back()["outcome"], "stopped");
+  fs::remove(trace);
+}
+
+// An external world that cannot be started: a clear error naming it.
+TEST(RunCliErrors, AWorldProgramThatCannotStartIsNamed) {
+  const Result r =
+      ipem({"run", scenario("figure1.scenario"), "--world", "/nonexistent/ipem-world"});
+  expect_refused(r);
+  EXPECT_TRUE(contains(r.err, "ipem run: cannot start '/nonexistent/ipem-world'")) << r.err;
+}
+
+// The reference external world runs Figure 1 to the goals.
+TEST(RunCli, TheReferenceWorldProgramCanBeTheWorld) {
+  const std::string domain = std::string(IPEM_SOURCE_DIR) + "/examples/domains/figure1/domain.pddl";
+  const std::string problem =
+      std::string(IPEM_SOURCE_DIR) + "/examples/domains/figure1/problem.pddl";
+  const Result r = ipem({"run", scenario("figure1.scenario"), "-q", "--world",
+                         std::string(IPEM_SIM_WORLD) + " " + domain + " " + problem});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(outcome_line(r.err),
+            "goals achieved (the goals hold in the world and the plan is done)")
+      << r.err;
+}
+
 }  // namespace
 }  // namespace ipem::run_cli_test
