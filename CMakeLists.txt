@@ -1,6 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(ipem VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Integrated planning, execution and monitoring")
+include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -20,20 +21,25 @@ option(IPEM_BUILD_BENCH "Build the Google Benchmark harness" ON)
 option(IPEM_WERROR "Treat warnings as errors" OFF)
 set(IPEM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
-find_package(Boost 1.74 REQUIRED)  # Graph and DLL are header-only here
+set(IPEM_BOOST_MINIMUM 1.74)  # also what the installed SDK asks for
+find_package(Boost ${IPEM_BOOST_MINIMUM} REQUIRED)  # Graph and DLL are header-only here
 find_package(TBB REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)  # line-JSON traces and the process effector
 
-# Warnings and sanitizers for the project's own targets only.
+# Warnings and sanitizers for the project's own targets only. The installed
+# SDK exports this target too (cmake/IpemInstall.cmake): what is wrapped in
+# $<BUILD_INTERFACE:...> (warnings, the source tree) stays here; the
+# definitions and sanitizer flags go with it, so that a plugin built out of
+# tree matches the libraries it links.
 add_library(ipem_options INTERFACE)
-target_compile_options(ipem_options INTERFACE -Wall -Wextra)
+target_compile_options(ipem_options INTERFACE $<BUILD_INTERFACE:-Wall> $<BUILD_INTERFACE:-Wextra>)
 if(IPEM_WERROR)
-  target_compile_options(ipem_options INTERFACE -Werror)
+  target_compile_options(ipem_options INTERFACE $<BUILD_INTERFACE:-Werror>)
 endif()
 target_compile_definitions(ipem_options INTERFACE BOOST_DLL_USE_STD_FS)
-target_include_directories(ipem_options INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(ipem_options INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 if(IPEM_SANITIZE)
   target_compile_options(ipem_options INTERFACE -fsanitize=${IPEM_SANITIZE}
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -41,7 +47,7 @@ if(IPEM_SANITIZE)
   # Sanitizer instrumentation makes GCC's flow analysis report
   # maybe-uninitialized values inside Boost.Graph's headers that are
   # initialized on every path; the release build keeps the warning.
-  target_compile_options(ipem_options INTERFACE -Wno-maybe-uninitialized)
+  target_compile_options(ipem_options INTERFACE $<BUILD_INTERFACE:-Wno-maybe-uninitialized>)
 endif()
 
 set(IPEM_SOURCE_DIR ${PROJECT_SOURCE_DIR})
@@ -54,8 +60,14 @@ add_subdirectory(blackboard)
 add_subdirectory(knowledge_sources)
 add_subdirectory(plugins)
 add_subdirectory(scheduler)
+add_subdirectory(conformance)
 add_subdirectory(apps)
 add_subdirectory(sim)
+add_subdirectory(examples)
+
+# `cmake --install`: the command, the plugins and the plugin SDK
+# (find_package(ipem), docs/plugins.md).
+include(cmake/IpemInstall.cmake)
 
 if(IPEM_BUILD_TESTS)
   enable_testing()

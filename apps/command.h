@@ -42,6 +42,7 @@ struct Command {
 
 // The commands, one factory each (check_command.cc, ...).
 Command check_command();
+Command conformance_command();
 Command demo_command();
 Command plan_command();
 Command replay_command();

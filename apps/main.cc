@@ -22,6 +22,7 @@ int run_help(const std::vector<std::string>& args, CommandIo io);
 const std::vector<Command>& command_table() {
   static const std::vector<Command> table = {
       check_command(),
+      conformance_command(),
       demo_command(),
       plan_command(),
       plugins_command(),

@@ -161,12 +161,13 @@ int run_plugins(const std::vector<std::string>& args, CommandIo io) {
 Command plugins_command() {
   return Command{
       "plugins", "List the plugins found and what each provides", "ipem plugins [--plugins DIR]...",
-      "Searches, in order, the build's plugin folder, <exe dir>/../lib/ipem/plugins, every\n"
-      "folder of IPEM_PLUGIN_PATH (':'-separated) and each --plugins DIR, loads every\n"
-      "plugin file there and lists each knowledge source and strategy: version, plugin,\n"
-      "file, flaw class, triggering events, fix kinds and options with type, default and\n"
-      "help. A file that is refused is reported on stderr as 'FILE: REASON' and makes the\n"
-      "exit status 2; the others are still listed.\n\n"
+      "Searches, in order, the build's plugin folder (not for an installed ipem),\n"
+      "<exe dir>/../lib/ipem/plugins, every folder of IPEM_PLUGIN_PATH (':'-separated)\n"
+      "and each --plugins DIR, loads every plugin file there and lists each knowledge\n"
+      "source and strategy: version, plugin, file, flaw class, triggering events, fix\n"
+      "kinds and options with type, default and help. A file that is refused is reported\n"
+      "on stderr as 'FILE: REASON' and makes the exit status 2; the others are still\n"
+      "listed.\n\n"
       "Options:\n"
       "  --plugins DIR  also search DIR (a folder, or one plugin file); repeatable\n",
       &run_plugins};

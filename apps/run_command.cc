@@ -66,6 +66,9 @@ RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scen
       if (!parsed_policy)
         throw UsageError("--policy takes 'carry-on' or 'afresh', not '" + policy + "'");
       parsed.policy = *parsed_policy;
+    } else if (name == "--repair-cycles") {
+      parsed.repair_cycles =
+          parse_count(name, take(), 0, std::numeric_limits<std::uint64_t>::max());
     } else if (name == "--cycle-time") {
       parsed.cycle_time = parse_number(name, take(), 0);
     } else if (name == "--horizon") {
@@ -273,6 +276,7 @@ int run_scenario(const RunArguments& parsed, const fs::path& scenario_path, Comm
   options.scheduler.threads = parsed.config.threads;
   options.scheduler.on_plugin_failure = parsed.config.on_plugin_failure;
   options.policy = parsed.policy;
+  options.repair_cycles = parsed.repair_cycles;
   options.cycle_time = parsed.cycle_time.value_or(scenario.cycle_time.value_or(0));
   options.horizon = parsed.horizon ? parsed.horizon : scenario.horizon;
   options.budget = parsed.budget;
@@ -374,6 +378,9 @@ constexpr const char* kRunOptionsHelp =
     "  --policy P                 after a dead end below a commitment: 'afresh' (default, a\n"
     "                             new plan for the same goals) or 'carry-on' (backtrack to\n"
     "                             earlier choice points; depth-first strategies)\n"
+    "  --repair-cycles N          cycles a repair after a world change may take before the\n"
+    "                             run starts afresh (default: as many as the plan took, at\n"
+    "                             least 100; 0: never)\n"
     "  --cycle-time T             simulated time one planning cycle takes (scenario, else 0)\n"
     "  --horizon T                give up after simulated time T (scenario, else none)\n"
     "  --trace FILE               write every event as JSON lines (ipem replay reads it)\n"

@@ -29,6 +29,7 @@ struct RunArguments {
   std::optional<std::size_t> effectors;
   std::optional<std::uint64_t> seed;
   scheduler::BacktrackPolicy policy = scheduler::BacktrackPolicy::kAfresh;
+  std::optional<std::uint64_t> repair_cycles;  // --repair-cycles; unset: the executive's rule
   std::optional<double> cycle_time;
   std::optional<double> horizon;
   std::optional<std::string> trace;

@@ -7,9 +7,9 @@ target_link_libraries(blackboard_bench PRIVATE ipem_blackboard benchmark::benchm
 # The real knowledge sources and strategies are linked statically, as the
 # scheduler tests do: apps::assemble, which loads the modules, lives in the
 # ipem executable's sources, not in a library.
-add_executable(repair_latency repair_latency.cc)
+add_executable(repair_latency repair_latency.cc blocks_problems.cc)
 target_link_libraries(repair_latency PRIVATE
-  ipem_scheduler ipem_pddl ipem_plugins_common
+  ipem_executive ipem_scheduler ipem_pddl ipem_plugins_common
   ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
   ipem_plugin_excise_range_static ipem_plugin_execute_static ipem_plugin_excise_timed_out_static
   ipem_plugin_extend_range_static ipem_plugin_excise_redundant_static

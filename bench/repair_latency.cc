@@ -2,9 +2,9 @@
 // planner takes to repair a finished plan after the world changed under it,
 // against planning again from scratch on the changed state.
 //
-// For each generated blocks problem (examples/domains/blocks/domain.pddl:
-// N blocks in random towers on a few table places, a goal of random towers)
-// and each strategy:
+// For each generated blocks problem (bench/blocks_problems.h: N blocks in
+// random towers, a goal of random towers, in the paper's domain of indexed
+// places or in the competitions' domain with an arm) and each strategy:
 //   1. plan from scratch until the plan is *ready*: the scheduler, with every
 //      knowledge source (planning and the five execution ones) and
 //      pause_at_commitments, stops before a commitment of class
@@ -35,12 +35,14 @@
 #include <string_view>
 #include <vector>
 
+#include "bench/blocks_problems.h"
 #include "blackboard/pddl/reader.h"
 #include "blackboard/plan.h"
 #include "knowledge_sources/guard.h"
 #include "knowledge_sources/registry.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
+#include "scheduler/executive.h"
 #include "scheduler/scheduler.h"
 
 IPEM_DECLARE_STATIC_PLUGIN(reduce);
@@ -63,6 +65,8 @@ using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
 struct Options {
+  std::vector<ipem::bench::BlocksFamily> families = {ipem::bench::BlocksFamily::kPlaces,
+                                                     ipem::bench::BlocksFamily::kArm};
   std::vector<int> sizes = {5, 10, 20, 30, 40, 50};
   int seeds = 3;
   int first_seed = 1;
@@ -81,7 +85,8 @@ struct Options {
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "repair_latency: " << message << "\n"
-            << "usage: repair_latency [--sizes 5,10,...] [--seeds K] [--first-seed S]\n"
+            << "usage: repair_latency [--families places,arm] [--sizes 5,10,...] [--seeds K]\n"
+               "                      [--first-seed S]\n"
                "                      [--time-limit SECONDS] [--strategies "
                "best-first,ipem/serendipity=true]\n"
                "                      [--ipem-max-blocks N] [--threads T] [--write-problems DIR]\n";
@@ -114,7 +119,14 @@ Options parse_options(int argc, char** argv) {
       usage_error("measures repair against planning from scratch");
     if (i + 1 >= argc) usage_error("missing value after " + arg);
     const std::string value = argv[++i];
-    if (arg == "--sizes") {
+    if (arg == "--families") {
+      options.families.clear();
+      for (const std::string& name : split_commas(value)) {
+        const std::optional<ipem::bench::BlocksFamily> family = ipem::bench::family_named(name);
+        if (!family) usage_error("--families: no family '" + name + "' (places, arm)");
+        options.families.push_back(*family);
+      }
+    } else if (arg == "--sizes") {
       options.sizes.clear();
       for (const std::string& size : split_commas(value))
         options.sizes.push_back(to_int(size, arg));
@@ -137,81 +149,6 @@ Options parse_options(int argc, char** argv) {
     }
   }
   return options;
-}
-
-// ---- generated problems ----
-
-// A state of the blocks world: towers, bottom first, each on its own place.
-struct Tower {
-  int place = 0;  // index of the table place t<place+1>
-  std::vector<int> blocks;
-};
-
-// N blocks in random towers, at most places-1 of them so one place is free.
-std::vector<Tower> random_towers(int blocks, int places, std::mt19937& random) {
-  std::vector<int> order(blocks);
-  for (int i = 0; i < blocks; ++i) order[i] = i;
-  std::shuffle(order.begin(), order.end(), random);
-  const int most = std::min(blocks, places - 1);
-  const int count = std::uniform_int_distribution<int>(1, most)(random);
-  // count-1 distinct cut points in 1..blocks-1 split the order into towers.
-  std::vector<int> cuts(blocks - 1);
-  for (int i = 0; i < blocks - 1; ++i) cuts[i] = i + 1;
-  std::shuffle(cuts.begin(), cuts.end(), random);
-  cuts.resize(count - 1);
-  cuts.push_back(0);
-  cuts.push_back(blocks);
-  std::sort(cuts.begin(), cuts.end());
-  std::vector<int> place_order(places);
-  for (int i = 0; i < places; ++i) place_order[i] = i;
-  std::shuffle(place_order.begin(), place_order.end(), random);
-  std::vector<Tower> towers;
-  for (int t = 0; t < count; ++t)
-    towers.push_back(
-        {place_order[t], std::vector<int>(order.begin() + cuts[t], order.begin() + cuts[t + 1])});
-  return towers;
-}
-
-std::string block_name(int block) { return "b" + std::to_string(block + 1); }
-std::string place_name(int place) { return "t" + std::to_string(place + 1); }
-
-// A few table places, growing slowly with the problem: 3 for 5 blocks, 8 for 50.
-int places_for(int blocks) { return 3 + blocks / 10; }
-
-// The problem's PDDL text: init and goal are independent random towers.
-std::string generate_problem(int blocks, int seed) {
-  std::mt19937 random(static_cast<std::uint32_t>(seed * 7919 + blocks));
-  const int places = places_for(blocks);
-  const std::vector<Tower> init = random_towers(blocks, places, random);
-  const std::vector<Tower> goal = random_towers(blocks, places, random);
-  std::ostringstream out;
-  out << "(define (problem blocks-" << blocks << "-" << seed << ") (:domain blocks)\n (:objects";
-  for (int b = 0; b < blocks; ++b) out << " " << block_name(b);
-  out << " - block";
-  for (int p = 0; p < places; ++p) out << " " << place_name(p);
-  out << " - location)\n (:init";
-  std::vector<bool> place_used(places, false);
-  for (const Tower& tower : init) {
-    place_used[tower.place] = true;
-    std::string below = place_name(tower.place);
-    for (int b : tower.blocks) {
-      out << " (on " << block_name(b) << " " << below << ")";
-      below = block_name(b);
-    }
-    out << " (clear " << below << ")";
-  }
-  for (int p = 0; p < places; ++p)
-    if (!place_used[p]) out << " (clear " << place_name(p) << ")";
-  out << ")\n (:goal (and";
-  for (const Tower& tower : goal) {
-    std::string below = place_name(tower.place);
-    for (int b : tower.blocks) {
-      out << " (on " << block_name(b) << " " << below << ")";
-      below = block_name(b);
-    }
-  }
-  out << ")))\n";
-  return out.str();
 }
 
 std::string read_text_file(const std::filesystem::path& path) {
@@ -282,6 +219,9 @@ struct Phase {
   double seconds = 0;
   std::uint64_t cycles = 0;
   std::size_t steps = 0;  // the plan's actions at the end (BEGIN and END left out)
+  // A repair only: the local repair found no plan, and a new one was made
+  // from the CWD (counted in seconds and cycles).
+  bool afresh = false;
 };
 
 std::size_t action_count(const bb::Plan& plan) { return plan.live_steps().size() - 2; }
@@ -289,14 +229,21 @@ std::size_t action_count(const bb::Plan& plan) { return plan.live_steps().size()
 // Runs `scheduler` until the plan is ready or `deadline` passes, committing
 // the commitments that are not executions (excisions the world caused) on
 // the way. `started` is when the phase's clock started.
+//
+// `allowance`, for a repair: the cycles the search may take to the next
+// commitment, as ExecutiveOptions::repair_cycles gives the executive; past
+// them the phase ends with status "step limit".
 Phase run_until_ready(sch::Scheduler& scheduler, Clock::time_point started,
-                      Clock::time_point deadline) {
+                      Clock::time_point deadline,
+                      std::optional<std::uint64_t> allowance = std::nullopt) {
   const std::uint64_t cycles_before = scheduler.statistics().cycles;
   Phase phase;
   while (true) {
     const Seconds left = deadline - Clock::now();
+    std::optional<std::uint64_t> cycle_limit;
+    if (allowance) cycle_limit = scheduler.statistics().cycles + *allowance;
     sch::RunStatus status = sch::RunStatus::kTimeLimit;
-    if (left.count() > 0) status = scheduler.run(sch::Budget{left, std::nullopt, std::nullopt});
+    if (left.count() > 0) status = scheduler.run(sch::Budget{left, cycle_limit, std::nullopt});
     if (status == sch::RunStatus::kCommitment) {
       if (scheduler.pending_commitment()->record.flaw_class ==
           ipem::plugins::common::kUnexecutedAction) {
@@ -326,57 +273,8 @@ Phase run_until_ready(sch::Scheduler& scheduler, Clock::time_point started,
   return phase;
 }
 
-std::uint32_t id_named(const bb::Domain& domain, const auto& table, std::string_view name) {
-  for (std::uint32_t i = 0; i < table.size(); ++i)
-    if (domain.symbols.name(table[i].name) == name) return i;
-  throw std::invalid_argument("no such name: " + std::string(name));
-}
-
-// The baby's move, chosen at random from the CWD: a clear block from where
-// it stands onto another clear place (a clear block or a free table place).
-struct WorldEvent {
-  std::vector<bb::GroundAtom> removed;
-  std::vector<bb::GroundAtom> added;
-  std::string text;
-};
-
-WorldEvent baby_move(const bb::Plan& plan, std::mt19937& random) {
-  const bb::PlanningTask& task = plan.task();
-  const bb::PredicateId on = id_named(task.domain, task.domain.predicates, "on");
-  const bb::PredicateId clear = id_named(task.domain, task.domain.predicates, "clear");
-  std::vector<bb::ObjectId> clear_places;
-  std::vector<std::pair<bb::ObjectId, bb::ObjectId>> on_facts;  // (block, below)
-  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact) {
-    if (!plan.cwd_fact_alive(fact)) continue;
-    const bb::GroundAtom& atom = plan.cwd_fact(fact);
-    if (atom.predicate == clear) clear_places.push_back(atom.args[0]);
-    if (atom.predicate == on) on_facts.emplace_back(atom.args[0], atom.args[1]);
-  }
-  std::vector<std::pair<bb::ObjectId, bb::ObjectId>> movable;  // (block, below), block clear
-  for (const auto& [block, below] : on_facts)
-    if (std::find(clear_places.begin(), clear_places.end(), block) != clear_places.end())
-      movable.emplace_back(block, below);
-  std::sort(movable.begin(), movable.end());  // the CWD's order must not choose
-  std::sort(clear_places.begin(), clear_places.end());
-  std::shuffle(movable.begin(), movable.end(), random);
-  for (const auto& [block, below] : movable) {
-    std::vector<bb::ObjectId> targets;
-    for (bb::ObjectId place : clear_places)
-      if (place != block && place != below) targets.push_back(place);
-    if (targets.empty()) continue;
-    const bb::ObjectId target =
-        targets[std::uniform_int_distribution<std::size_t>(0, targets.size() - 1)(random)];
-    const auto name = [&](bb::ObjectId object) {
-      return task.domain.symbols.name(task.problem.objects[object].name);
-    };
-    return {{{on, {block, below}}, {clear, {target}}},
-            {{on, {block, target}}, {clear, {below}}},
-            "move " + name(block) + " " + name(below) + " " + name(target)};
-  }
-  throw std::runtime_error("no clear block can be moved");
-}
-
 struct Run {
+  ipem::bench::BlocksFamily family = ipem::bench::BlocksFamily::kPlaces;
   int blocks = 0;
   int seed = 0;
   std::string strategy;
@@ -386,15 +284,17 @@ struct Run {
   std::optional<Phase> scratch;  // likewise
 };
 
-Run measure(const Planners& planners, const std::string& domain_text, int blocks, int seed,
-            const std::string& strategy, const Options& options) {
-  Run run{blocks, seed, strategy, {}, "-", std::nullopt, std::nullopt};
+Run measure(const Planners& planners, ipem::bench::BlocksFamily family,
+            const std::string& domain_text, int blocks, int seed, const std::string& strategy,
+            const Options& options) {
+  Run run{family, blocks, seed, strategy, {}, "-", std::nullopt, std::nullopt};
   const Seconds limit(options.time_limit);
-  const std::string problem_text = generate_problem(blocks, seed);
+  const std::string problem_text = ipem::bench::generate_problem(family, blocks, seed);
   if (!options.write_problems.empty()) {
     std::filesystem::create_directories(options.write_problems);
     std::ofstream(std::filesystem::path(options.write_problems) /
-                  ("blocks-" + std::to_string(blocks) + "-" + std::to_string(seed) + ".pddl"))
+                  (std::string(ipem::bench::family_name(family)) + "-" + std::to_string(blocks) +
+                   "-" + std::to_string(seed) + ".pddl"))
         << problem_text;
   }
   bb::PlanningTask task =
@@ -412,7 +312,7 @@ Run measure(const Planners& planners, const std::string& domain_text, int blocks
   // 2. The world event, posted to the CWD as the executive posts
   // observations, then repaired by the same scheduler.
   std::mt19937 random(static_cast<std::uint32_t>(seed * 104729 + blocks));
-  const WorldEvent event = baby_move(plan, random);
+  const ipem::bench::WorldEvent event = ipem::bench::baby_move(family, plan, random);
   run.event = event.text;
   started = Clock::now();
   const std::size_t mark = plan.mark();
@@ -421,16 +321,35 @@ Run measure(const Planners& planners, const std::string& domain_text, int blocks
   for (const bb::GroundAtom& atom : event.added)
     if (!plan.add_cwd_fact(atom)) throw std::logic_error("already in the CWD: " + event.text);
   scheduler->rebase(mark);
-  run.repair = run_until_ready(*scheduler, started,
-                               started + std::chrono::duration_cast<Clock::duration>(limit));
-
-  // 3. From scratch on the changed state: a task whose init is the CWD the
-  // repair started from (the event applied), not the repaired plan's.
+  // The task whose init is the CWD the repair starts from (the event
+  // applied), not the repaired plan's.
   bb::PlanningTask changed = task;
   changed.problem.init.clear();
   for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
     if (plan.cwd_fact_alive(fact)) changed.problem.init.push_back(plan.cwd_fact(fact));
   std::sort(changed.problem.init.begin(), changed.problem.init.end());
+  const Clock::time_point repair_deadline =
+      started + std::chrono::duration_cast<Clock::duration>(limit);
+  // The executive's rule (ExecutiveOptions::repair_cycles unset): as many
+  // cycles as the plan took, at least kMinimumRepairCycles.
+  const std::uint64_t allowance =
+      std::max<std::uint64_t>(sch::ExecutiveOptions::kMinimumRepairCycles, run.initial.cycles);
+  run.repair = run_until_ready(*scheduler, started, repair_deadline, allowance);
+  if (run.repair->status == "no solution" || run.repair->status == "step limit") {
+    // No repair below the world's change, or none within the allowance:
+    // the executive (policy afresh, the default) plans again from the CWD,
+    // and so does the repair here, on the same clock.
+    scheduler.reset();
+    bb::Plan again(changed);
+    std::unique_ptr<sch::Scheduler> again_scheduler =
+        planners.make(again, strategy, options.threads);
+    const Phase local = *run.repair;
+    run.repair = run_until_ready(*again_scheduler, started, repair_deadline);
+    run.repair->cycles += local.cycles;
+    run.repair->afresh = true;
+  }
+
+  // 3. From scratch on the changed state.
   scheduler.reset();  // the old plan's search is done; free it before the next
   started = Clock::now();
   bb::Plan fresh(changed);
@@ -452,8 +371,8 @@ std::string fixed(double value, int digits) {
 
 std::string phase_cells(const std::optional<Phase>& phase) {
   if (!phase) return "- | - | - | -";
-  return phase->status + " | " + fixed(phase->seconds, 3) + " | " + std::to_string(phase->cycles) +
-         " | " + std::to_string(phase->steps);
+  return (phase->afresh ? "afresh, " : "") + phase->status + " | " + fixed(phase->seconds, 3) +
+         " | " + std::to_string(phase->cycles) + " | " + std::to_string(phase->steps);
 }
 
 double median(std::vector<double> values) {
@@ -467,40 +386,46 @@ bool both_ready(const Run& run) {
 }
 
 void print_summary(const std::vector<Run>& runs, const Options& options) {
-  std::cout << "\n| strategy | blocks | runs | initial ready | repair ready | scratch ready "
-               "| repair (s) | scratch (s) | scratch / repair | repair cycles | scratch cycles |\n"
-               "|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n";
-  for (const std::string& strategy : options.strategies)
-    for (int blocks : options.sizes) {
-      std::vector<const Run*> group;
-      for (const Run& run : runs)
-        if (run.strategy == strategy && run.blocks == blocks) group.push_back(&run);
-      if (group.empty()) continue;
-      int initial_ready = 0, repair_ready = 0, scratch_ready = 0;
-      std::vector<double> repair_s, scratch_s, ratio, repair_c, scratch_c;
-      for (const Run* run : group) {
-        initial_ready += run->initial.ready;
-        repair_ready += run->repair && run->repair->ready;
-        scratch_ready += run->scratch && run->scratch->ready;
-        if (!both_ready(*run)) continue;
-        repair_s.push_back(run->repair->seconds);
-        scratch_s.push_back(run->scratch->seconds);
-        ratio.push_back(run->scratch->seconds / std::max(run->repair->seconds, 1e-9));
-        repair_c.push_back(static_cast<double>(run->repair->cycles));
-        scratch_c.push_back(static_cast<double>(run->scratch->cycles));
+  std::cout
+      << "\n| family | strategy | blocks | runs | initial ready | repair ready | scratch ready "
+         "| repairs afresh | repair (s) | scratch (s) | scratch / repair | repair cycles | "
+         "scratch cycles |\n"
+         "|---|---|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|--:|\n";
+  for (const ipem::bench::BlocksFamily family : options.families)
+    for (const std::string& strategy : options.strategies)
+      for (int blocks : options.sizes) {
+        std::vector<const Run*> group;
+        for (const Run& run : runs)
+          if (run.family == family && run.strategy == strategy && run.blocks == blocks)
+            group.push_back(&run);
+        if (group.empty()) continue;
+        int initial_ready = 0, repair_ready = 0, scratch_ready = 0, afresh = 0;
+        std::vector<double> repair_s, scratch_s, ratio, repair_c, scratch_c;
+        for (const Run* run : group) {
+          initial_ready += run->initial.ready;
+          repair_ready += run->repair && run->repair->ready;
+          afresh += run->repair && run->repair->afresh;
+          scratch_ready += run->scratch && run->scratch->ready;
+          if (!both_ready(*run)) continue;
+          repair_s.push_back(run->repair->seconds);
+          scratch_s.push_back(run->scratch->seconds);
+          ratio.push_back(run->scratch->seconds / std::max(run->repair->seconds, 1e-9));
+          repair_c.push_back(static_cast<double>(run->repair->cycles));
+          scratch_c.push_back(static_cast<double>(run->scratch->cycles));
+        }
+        const std::string n = "/" + std::to_string(group.size());
+        std::cout << "| " << ipem::bench::family_name(family) << " | " << strategy << " | "
+                  << blocks << " | " << group.size() << " | " << initial_ready << n << " | "
+                  << repair_ready << n << " | " << scratch_ready << n << " | " << afresh << n
+                  << " | ";
+        if (ratio.empty()) {
+          std::cout << "- | - | - | - | - |\n";
+          continue;
+        }
+        std::cout << fixed(median(repair_s), 3) << " | " << fixed(median(scratch_s), 3) << " | **"
+                  << fixed(median(ratio), 1) << "×** | " << fixed(median(repair_c), 0) << " | "
+                  << fixed(median(scratch_c), 0) << " |\n";
       }
-      const std::string n = "/" + std::to_string(group.size());
-      std::cout << "| " << strategy << " | " << blocks << " | " << group.size() << " | "
-                << initial_ready << n << " | " << repair_ready << n << " | " << scratch_ready << n
-                << " | ";
-      if (ratio.empty()) {
-        std::cout << "- | - | - | - | - |\n";
-        continue;
-      }
-      std::cout << fixed(median(repair_s), 3) << " | " << fixed(median(scratch_s), 3) << " | **"
-                << fixed(median(ratio), 1) << "×** | " << fixed(median(repair_c), 0) << " | "
-                << fixed(median(scratch_c), 0) << " |\n";
-    }
 }
 
 }  // namespace
@@ -508,32 +433,36 @@ void print_summary(const std::vector<Run>& runs, const Options& options) {
 int main(int argc, char** argv) {
   const Options options = parse_options(argc, argv);
   try {
-    const std::string domain_text = read_text_file(std::filesystem::path(IPEM_SOURCE_DIR) /
-                                                   "examples/domains/blocks/domain.pddl");
     const Planners planners;
-    std::cout << "repair_latency: blocks problems, " << options.seeds << " seeds from "
+    std::cout << "repair_latency: generated blocks problems, " << options.seeds << " seeds from "
               << options.first_seed << ", time limit " << options.time_limit
               << " s per phase, detection threads " << options.threads << "; ipem strategy up to "
               << options.ipem_max_blocks << " blocks\n\n"
-              << "| strategy | blocks | seed | world event | initial | initial (s) | initial "
-                 "cycles | plan steps | repair | repair (s) | repair cycles | repaired steps | "
-                 "scratch | scratch (s) | scratch cycles | scratch steps |\n"
-                 "|---|--:|--:|---|---|--:|--:|--:|---|--:|--:|--:|---|--:|--:|--:|\n";
+              << "| family | strategy | blocks | seed | world event | initial | initial (s) | "
+                 "initial cycles | plan steps | repair | repair (s) | repair cycles | repaired "
+                 "steps | scratch | scratch (s) | scratch cycles | scratch steps |\n"
+                 "|---|---|--:|--:|---|---|--:|--:|--:|---|--:|--:|--:|---|--:|--:|--:|\n";
     std::vector<Run> runs;
-    for (const std::string& strategy : options.strategies)
-      for (int blocks : options.sizes) {
-        if (strategy.starts_with("ipem") && blocks > options.ipem_max_blocks) continue;
-        for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
-          std::cerr << "repair_latency: " << strategy << ", " << blocks << " blocks, seed " << seed
-                    << "\n";
-          Run run = measure(planners, domain_text, blocks, seed, strategy, options);
-          std::cout << "| " << run.strategy << " | " << run.blocks << " | " << run.seed << " | "
-                    << run.event << " | " << phase_cells(std::optional<Phase>(run.initial)) << " | "
-                    << phase_cells(run.repair) << " | " << phase_cells(run.scratch) << " |"
-                    << std::endl;
-          runs.push_back(std::move(run));
+    for (const ipem::bench::BlocksFamily family : options.families) {
+      const std::string domain_text =
+          read_text_file(std::filesystem::path(IPEM_SOURCE_DIR) / ipem::bench::domain_file(family));
+      const std::string_view family_name = ipem::bench::family_name(family);
+      for (const std::string& strategy : options.strategies)
+        for (int blocks : options.sizes) {
+          if (strategy.starts_with("ipem") && blocks > options.ipem_max_blocks) continue;
+          for (int seed = options.first_seed; seed < options.first_seed + options.seeds; ++seed) {
+            std::cerr << "repair_latency: " << family_name << ", " << strategy << ", " << blocks
+                      << " blocks, seed " << seed << "\n";
+            Run run = measure(planners, family, domain_text, blocks, seed, strategy, options);
+            std::cout << "| " << family_name << " | " << run.strategy << " | " << run.blocks
+                      << " | " << run.seed << " | " << run.event << " | "
+                      << phase_cells(std::optional<Phase>(run.initial)) << " | "
+                      << phase_cells(run.repair) << " | " << phase_cells(run.scratch) << " |"
+                      << std::endl;
+            runs.push_back(std::move(run));
+          }
         }
-      }
+    }
     print_summary(runs, options);
   } catch (const std::exception& e) {
     std::cerr << "repair_latency: " << e.what() << "\n";

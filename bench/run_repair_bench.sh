@@ -27,14 +27,15 @@ done
 
 common=(--seeds "$seeds" --time-limit "$time_limit")
 echo "## $(date -u +%Y-%m-%d), $(nproc) cores"
-# Serendipitous range extension on (off by default); only small sizes,
-# since planning from scratch with it already stalls on 10 blocks (see
-# docs/performance.md).
-echo "### best-first, serendipity=true"
-"$binary" "${common[@]}" --sizes 5,10 --strategies best-first/serendipity=true
-# The default strategy as `ipem run` configures it, on every size.
+# The default strategy as `ipem run` configures it: the competitions' arm
+# domain from 5 to 50 blocks, the paper's indexed places where its ground
+# actions (N³) keep it in reach.
 echo "### best-first, defaults"
-"$binary" "${common[@]}" --sizes 5,10,20,30,40,50 --strategies best-first
+"$binary" "${common[@]}" --families arm --sizes 5,10,20,30,40,50 --strategies best-first
+"$binary" "${common[@]}" --families places --sizes 5,10,20 --strategies best-first
+# Serendipitous extension on (extend-range.serendipitous), for comparison.
+echo "### best-first, serendipity=true"
+"$binary" "${common[@]}" --families arm,places --sizes 5,10,20 --strategies best-first/serendipity=true
 # The paper's depth-first strategy, on the smallest size only.
 echo "### ipem"
-"$binary" "${common[@]}" --sizes 5 --strategies ipem
+"$binary" "${common[@]}" --families places --sizes 5 --strategies ipem

@@ -174,6 +174,11 @@ class Plan {
   // possibly codesignates with the atom leaves the range fine as the
   // bindings stand; one that necessarily does makes it unsupported.
   CwdFactId closed_world_horizon(RangeId range) const { return ranges_[range].cwd_horizon; }
+  // Every range records the CWD's slot count when it was made: facts in
+  // slots at or above it reached the CWD after the range (the world added
+  // them, or re-added them: a re-added fact gets a new slot). extend-range's
+  // serendipitous case extends only to such facts.
+  CwdFactId cwd_horizon(RangeId range) const { return ranges_[range].cwd_horizon; }
   // The argument positions at which an atom with arguments `args` and CWD
   // fact `fact` possibly but not necessarily agree, ascending; nullopt when
   // some position can never agree (the atoms necessarily differ). Empty
@@ -268,7 +273,7 @@ class Plan {
   struct RangeRecord {
     Range range;
     bool alive = true;
-    CwdFactId cwd_horizon = 0;  // closed-world ranges: cwd_.size() when made
+    CwdFactId cwd_horizon = 0;  // cwd_.size() when made
   };
   struct CwdRecord {
     GroundAtom atom;

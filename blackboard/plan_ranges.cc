@@ -58,7 +58,8 @@ std::optional<RangeId> Plan::add_range(StepId producer, std::uint32_t effect, St
       codesignate(supplied.args[i], needed.args[i], range_owner(id));
 
   UndoRecord undo = begin_record();
-  ranges_.push_back({{id, producer, effect, consumer, precondition}, true});
+  ranges_.push_back(
+      {{id, producer, effect, consumer, precondition}, true, static_cast<CwdFactId>(cwd_.size())});
   steps_[producer].produced.push_back(id);
   steps_[consumer].consumed.push_back(id);
   if (producer == kBeginStep) cwd_[effect].ranges.push_back(id);

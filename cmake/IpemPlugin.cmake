@@ -15,11 +15,22 @@
 #                              IPEM_DECLARE_STATIC_PLUGIN(NAME) and pass its
 #                              result to Registry::register_static.
 # NAME must be a C identifier, since it becomes part of a function name.
+#
+# One file for both uses: the ipem tree includes it from its top-level
+# CMakeLists.txt, and the installed SDK's ipemConfig.cmake includes its
+# installed copy, so a plugin built out of tree (find_package(ipem)) gets
+# exactly the flags of a built-in one. Both link the plugin API through
+# ipem::sdk: an ALIAS of ipem_sdk in the tree, the imported target in an
+# installed SDK. Relative paths below are relative to the project that calls
+# ipem_add_plugin (ipem itself, or the plugin author's project).
 
 # Must match kPluginApiVersion in knowledge_sources/plugin_api.h (checked by a
-# static_assert in every plugin).
-set(IPEM_PLUGIN_API_VERSION 3)
+# static_assert in every plugin). The only place CMake holds the number; the
+# installed SDK reads it from this same file.
+set(IPEM_PLUGIN_API_VERSION 4)
 set(IPEM_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/lib/ipem/plugins")
+# Not ${CMAKE_INSTALL_LIBDIR}: the loader looks in <exe dir>/../lib/ipem/plugins
+# whatever the platform's library folder is called.
 set(IPEM_PLUGIN_INSTALL_DIR "lib/ipem/plugins")
 
 function(ipem_add_plugin name)
@@ -40,7 +51,7 @@ function(ipem_add_plugin name)
 
   set(module ipem_plugin_${name})
   add_library(${module} MODULE ${ARG_SOURCES})
-  target_link_libraries(${module} PRIVATE ipem_plugin_api ${ARG_LIBS})
+  target_link_libraries(${module} PRIVATE ipem::sdk ${ARG_LIBS})
   target_compile_definitions(${module} PRIVATE
     IPEM_PLUGIN_ID=${name} IPEM_PLUGIN_API_VERSION=${IPEM_PLUGIN_API_VERSION})
   set_target_properties(${module} PROPERTIES
@@ -64,7 +75,7 @@ function(ipem_add_plugin name)
 
   set(archive ipem_plugin_${name}_static)
   add_library(${archive} STATIC ${ARG_SOURCES})
-  target_link_libraries(${archive} PUBLIC ipem_plugin_api ${ARG_LIBS})
+  target_link_libraries(${archive} PUBLIC ipem::sdk ${ARG_LIBS})
   target_compile_definitions(${archive} PRIVATE
     IPEM_PLUGIN_ID=${name} IPEM_PLUGIN_STATIC IPEM_PLUGIN_API_VERSION=${IPEM_PLUGIN_API_VERSION})
 endfunction()

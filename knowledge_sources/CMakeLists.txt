@@ -8,6 +8,15 @@ add_library(ipem_plugin_api STATIC
 )
 target_link_libraries(ipem_plugin_api PUBLIC ipem_blackboard Boost::boost)
 
+# What a plugin links, in the tree and in the installed SDK (as ipem::sdk,
+# see cmake/IpemInstall.cmake): the plugin API and, through it, the
+# blackboard, their compile definitions and sanitizer flags; installed, also
+# the headers under include/ipem.
+add_library(ipem_sdk INTERFACE)
+target_link_libraries(ipem_sdk INTERFACE ipem_plugin_api)
+target_compile_features(ipem_sdk INTERFACE cxx_std_20)
+add_library(ipem::sdk ALIAS ipem_sdk)
+
 add_library(ipem_knowledge_sources STATIC
   registry.cc
   loader.cc

@@ -1,5 +1,5 @@
 #pragma once
-// The knowledge source interface of plugin API v1: one class of flaws of the
+// The knowledge source interface of plugin API v4: one class of flaws of the
 // paper's section 3 (unsupported precondition, unresolved conflict, ...) and
 // the fixes that remove them. Detecting flaws, building a flaw's fixes and
 // applying one are kept apart, as EUROPA splits flaw manager, handler and
@@ -34,6 +34,14 @@ struct KnowledgeSourceInfo {
   blackboard::EventMask triggers = blackboard::kNoEvents;
   std::vector<OptionSpec> options;
   std::vector<std::string> fix_kinds;  // e.g. {"prior", "parallel", "new"}
+  // What the source does on purpose that would otherwise look like a bug
+  // (API v4; the conformance kit, docs/conformance.md, reads them): a flaw
+  // whose fixes() is empty, a dead end the search must back out of (reduce:
+  // a precondition nothing can establish) ...
+  bool may_report_dead_ends = false;
+  // ... and a fix that, applied, may leave its own flaw in the plan (it
+  // only narrows the flaw, and a later fix finishes the work).
+  bool fixes_may_keep_flaw = false;
 
   friend bool operator==(const KnowledgeSourceInfo&, const KnowledgeSourceInfo&) = default;
 };

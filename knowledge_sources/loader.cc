@@ -84,8 +84,15 @@ std::vector<SearchEntry> plugin_search_path(std::span<const fs::path> command_li
     if (path.empty()) return;
     if (seen.insert(file_key(path)).second) entries.push_back({path, origin});
   };
-  add(build_plugin_dir(), SearchEntry::Origin::kBuild);
-  add(install_plugin_dir(), SearchEntry::Origin::kInstall);
+  // An installed ipem (its install folder exists and is not the build
+  // folder) leaves the build tree it was made in alone: the same plugins
+  // there would clash by name with the installed copies.
+  const fs::path install = install_plugin_dir();
+  std::error_code error;
+  const bool installed = !install.empty() && fs::is_directory(install, error) &&
+                         file_key(install) != file_key(build_plugin_dir());
+  if (!installed) add(build_plugin_dir(), SearchEntry::Origin::kBuild);
+  add(install, SearchEntry::Origin::kInstall);
   if (environment != nullptr)
     for (const fs::path& dir : split_plugin_path(environment))
       add(dir, SearchEntry::Origin::kEnvironment);

@@ -59,7 +59,9 @@ std::filesystem::path install_plugin_dir();
 // A ':'-separated list split into folders; empty parts are skipped.
 std::vector<std::filesystem::path> split_plugin_path(std::string_view value);
 
-// The search path in order: the build folder, the install folder, every
+// The search path in order: the build folder (left out when the running
+// executable is installed: its install folder exists and is another
+// folder), the install folder, every
 // folder of `environment` (IPEM_PLUGIN_PATH's value, null when unset), then
 // each `command_line` entry. A folder listed twice is kept the first time.
 std::vector<SearchEntry> plugin_search_path(std::span<const std::filesystem::path> command_line,

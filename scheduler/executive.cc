@@ -163,6 +163,16 @@ ExecutionResult Executive::run() {
     if (options_.after_cycle) options_.after_cycle(*plan_, cycle_, effector_->now());
     switch (status) {
       case RunStatus::kRunning:
+        if (repair_deadline_ && cycle_ >= *repair_deadline_) {
+          repair_deadline_.reset();
+          if (result_.restarts < options_.max_restarts) {
+            emit(TraceEvent::Kind::kRestarted,
+                 "starting afresh with the same goals: the repair after the world's change "
+                 "reached no commitment within its cycle budget");
+            restart();
+            break;
+          }
+        }
         if (options_.realtime) {
           const std::chrono::duration<double> elapsed =
               std::chrono::steady_clock::now() - wall_start_;
@@ -173,9 +183,11 @@ ExecutionResult Executive::run() {
         }
         break;
       case RunStatus::kCommitment:
+        repair_deadline_.reset();  // the search got somewhere
         handle_commitment();
         break;
       case RunStatus::kSolved:
+        repair_deadline_.reset();
         if (goals_achieved())
           return finish(ExecutionOutcome::kGoalsAchieved,
                         "the goals hold in the world and the plan is done");
@@ -185,6 +197,7 @@ ExecutionResult Executive::run() {
                         "(is a knowledge source of class unexecuted-action loaded?)");
         break;
       case RunStatus::kWaiting:
+        repair_deadline_.reset();
         emit(TraceEvent::Kind::kWaiting, scheduler_->status_message());
         if (!wait_for_world())
           return finish(ExecutionOutcome::kUnreachable,
@@ -220,6 +233,8 @@ void Executive::restart() {
   ++result_.restarts;
   restarted_once_ = true;
   serial_at_restart_ = observation_serial_;
+  fresh_start_cycle_ = cycle_;
+  repair_deadline_.reset();
   // The old scheduler refers to the old plan: it goes first. The running
   // executions' steps were the old plan's; the new one has none of them.
   scheduler_.reset();
@@ -227,6 +242,13 @@ void Executive::restart() {
   plan_ = std::make_unique<bb::Plan>(*task_);
   resync();
   make_scheduler();
+}
+
+void Executive::start_repair_clock() {
+  if (repair_deadline_) return;
+  const std::uint64_t allowance = options_.repair_cycles.value_or(
+      std::max(ExecutiveOptions::kMinimumRepairCycles, cycle_ - fresh_start_cycle_));
+  if (allowance > 0) repair_deadline_ = cycle_ + allowance;
 }
 
 void Executive::resync() {
@@ -274,6 +296,7 @@ void Executive::take_in(const std::vector<sim::Observation>& observations) {
     if (step != bb::kNoStep && plan_->alive(step) &&
         plan_->state(step) == bb::StepState::kExecuting) {
       before_change();
+      start_repair_clock();
       plan_->set_step_state(step, bb::StepState::kTimedOut);
     }
     running_.erase(it);
@@ -291,6 +314,7 @@ void Executive::take_in(const std::vector<sim::Observation>& observations) {
       case sim::Observation::Kind::kFactAdded:
       case sim::Observation::Kind::kFactDeleted: {
         const bool added = observation.kind == sim::Observation::Kind::kFactAdded;
+        start_repair_clock();
         ++observation_serial_;
         ++result_.observations;
         before_change();

@@ -118,9 +118,21 @@ struct ExecutiveOptions {
   sim::Time cycle_time = 0;          // simulated time one planning cycle takes
   std::optional<sim::Time> horizon;  // give up once the clock passes it
   std::uint64_t max_restarts = 8;    // fresh starts in one run
-  Budget budget;                     // over the whole run
-  bool realtime = false;             // the effector's clock follows the wall clock
-  double realtime_speed = 1.0;       // simulated time units per wall-clock second
+  // How many cycles the search may spend after the world changed before it
+  // reaches a commitment again (an execution to start, a world-caused
+  // excision) or a plan with nothing left to do; past that the executive
+  // starts afresh, as after a dead end (at most max_restarts times; then the
+  // repair goes on unbounded). A plan-space repair keeps every range it can,
+  // and some changes leave the old ranges unrepairable without the search
+  // proving it quickly (one arm, one `arm-empty` chain through the whole
+  // plan). Unset: as many cycles as the plan took since its last fresh
+  // start, and at least kMinimumRepairCycles, so giving up costs at most
+  // about what planning again does. 0: never give up.
+  std::optional<std::uint64_t> repair_cycles;
+  static constexpr std::uint64_t kMinimumRepairCycles = 100;
+  Budget budget;                // over the whole run
+  bool realtime = false;        // the effector's clock follows the wall clock
+  double realtime_speed = 1.0;  // simulated time units per wall-clock second
   // Told of every trace event as it happens.
   std::function<void(const TraceEvent&)> on_event;
   // Called before every cycle, e.g. to let a person change the world
@@ -158,6 +170,8 @@ class Executive {
 
   void make_scheduler();
   void restart();
+  // A world change arrived: starts the repair's cycle budget unless one runs.
+  void start_repair_clock();
   // Posts observations and time-outs due by now; rebases when the plan changed.
   void take_in(const std::vector<sim::Observation>& observations);
   void advance_to(sim::Time until);
@@ -194,6 +208,10 @@ class Executive {
   std::chrono::steady_clock::time_point wall_start_;
   sim::Time clock_start_ = 0;
   std::uint64_t cycle_ = 0;
+  std::uint64_t fresh_start_cycle_ = 0;  // cycle_ when the plan was last started afresh
+  // While a repair is under way: the cycle by which it must reach a
+  // commitment (ExecutiveOptions::repair_cycles).
+  std::optional<std::uint64_t> repair_deadline_;
 };
 
 }  // namespace ipem::scheduler

@@ -305,11 +305,11 @@ ks::StrategyInfo best_first_info() {
                        "Hold conflicts whose clobbering only possibly codesignates until "
                        "nothing else is left."),
        ks::bool_option("serendipity", false,
-                       "Extend a range from an unexecuted step to the CWD when the world "
-                       "already made its proposition true (sets extend-range.serendipitous). "
-                       "Off, as the paper advises (3.3.4): every range whose proposition holds "
-                       "becomes a choice, which multiplies the search (bench/repair_latency: "
-                       "10-block plans time out with it on)."),
+                       "Extend a range from an unexecuted step to the CWD when the world has "
+                       "since made its proposition true (sets extend-range.serendipitous). Off: "
+                       "the extension is the flaw's only fix, so the search cannot decline it, "
+                       "and repairs with it on wander more often than they gain "
+                       "(docs/performance.md, Repair latency)."),
        ks::enum_option("hold-open-conditions", {"below-compound", "below-producer"},
                        "below-compound",
                        "HTN: hold an open condition while any unexpanded compound step may come "

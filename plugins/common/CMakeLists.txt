@@ -7,6 +7,7 @@ add_library(ipem_plugins_common STATIC
   method_preconditions.cc
   grounding.cc
   forward_search.cc
+  ground_task.cc
   htn_search.cc
   per_task_cache.cc
   relaxed_costs.cc

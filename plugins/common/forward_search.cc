@@ -7,8 +7,7 @@
 #include <unordered_set>
 #include <utility>
 
-#include "plugins/common/grounding.h"
-#include "plugins/common/method_preconditions.h"
+#include "plugins/common/ground_task.h"
 
 namespace ipem::plugins::common {
 
@@ -16,163 +15,10 @@ namespace bb = ipem::blackboard;
 
 namespace {
 
-constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-// The schema of the ground actions a lifted goal compiles into.
-constexpr bb::ActionId kGoalAction = kNone;
-
-// Lists of ids stored back to back: list i is items[begin[i], begin[i + 1]).
-class FlatLists {
- public:
-  void add(std::span<const std::uint32_t> list) {
-    items_.insert(items_.end(), list.begin(), list.end());
-    begin_.push_back(static_cast<std::uint32_t>(items_.size()));
-  }
-  std::span<const std::uint32_t> operator[](std::size_t i) const {
-    return std::span<const std::uint32_t>(items_).subspan(begin_[i], begin_[i + 1] - begin_[i]);
-  }
-  std::size_t size() const { return begin_.size() - 1; }
-
- private:
-  std::vector<std::uint32_t> begin_{0};
-  std::vector<std::uint32_t> items_;
-};
-
-void sort_unique(std::vector<std::uint32_t>& ids) {
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-}
-
-// The ground task. States are bitsets over the atoms [0, atom_count). The
-// heuristic works on facts: the atoms, then one fact "atom is false" for
-// each atom some negative precondition or goal mentions, so that the
-// delete relaxation still sees what those need (added by the deletes).
-struct GroundTask {
-  std::size_t atom_count = 0;
-  std::size_t fact_count = 0;
-  std::vector<std::uint32_t> negation;  // per atom: its "false" fact, or kNone
-  std::vector<std::uint32_t> negated;   // per "false" fact - atom_count: its atom
-
-  // Per ground action.
-  std::vector<bb::ActionId> schema;
-  FlatLists bindings, positive, negative, adds, deletes;  // atoms
-  FlatLists pre_facts, add_facts;                         // facts
-  FlatLists consumers;                // per fact: the actions with it among pre_facts
-  std::vector<std::uint32_t> no_pre;  // actions without pre_facts
-
-  std::vector<std::uint32_t> positive_goals, negative_goals;  // atoms
-  std::vector<std::uint32_t> goal_facts;                      // distinct
-
-  std::size_t action_count() const { return schema.size(); }
-};
-
-bool equalities_hold(const bb::ActionSchema& action, std::span<const bb::ObjectId> binding) {
-  for (const bb::Equality& e : action.precondition.equalities) {
-    const bb::ObjectId lhs = e.lhs.is_constant() ? e.lhs.index : binding[e.lhs.index];
-    const bb::ObjectId rhs = e.rhs.is_constant() ? e.rhs.index : binding[e.rhs.index];
-    if ((lhs == rhs) != e.equal) return false;
-  }
-  return true;
-}
-
-// Grounds every relaxed-reachable instance of the non-synthetic actions;
-// false when a positive goal is unreachable even so. A lifted goal (when
-// not null) takes the place of `goals`: one more atom, the goal atom, is
-// the only goal, added by one kGoalAction action per reachable instance of
-// the goal (so a goal state is one step past a state where some instance
-// holds).
-bool ground(const bb::PlanningTask& task, std::span<const bb::GroundAtom> state,
-            std::span<const GroundGoal> goals, const LiftedGoal* lifted, GroundTask& out,
-            std::vector<std::uint32_t>& start) {
-  const bb::Domain& domain = task.domain;
-  const RelaxedExploration exploration = explore_relaxed(task, state);
-  const GroundAtomIndex& atoms = exploration.atoms;
-  const auto goal_atom = static_cast<std::uint32_t>(atoms.size());
-  out.atom_count = atoms.size() + (lifted != nullptr ? 1 : 0);
-  for (AtomId id = 0; id < exploration.init_count; ++id) start.push_back(id);
-
-  for (const GroundGoal& goal : goals) {
-    const std::optional<AtomId> id = atoms.find(goal.atom);
-    if (goal.positive && !id) return false;
-    if (id) (goal.positive ? out.positive_goals : out.negative_goals).push_back(*id);
-  }
-  if (lifted != nullptr) out.positive_goals.assign(1, goal_atom);
-  sort_unique(out.positive_goals);
-  sort_unique(out.negative_goals);
-
-  std::vector<bool> mentioned_negatively(out.atom_count, false);
-  for (std::uint32_t atom : out.negative_goals) mentioned_negatively[atom] = true;
-  std::vector<std::uint32_t> pos, neg, add, del;
-  bb::GroundAtom probe;
-  auto add_instances = [&](bb::ActionId a, const bb::ActionSchema& action) {
-    std::size_t instances = 0;
-    InstanceEnumerator enumerator(domain, task.problem, action, atoms);
-    enumerator.run([&](std::span<const bb::ObjectId> binding) {
-      if (!equalities_hold(action, binding)) return true;
-      for (std::vector<std::uint32_t>* list : {&pos, &neg, &add, &del}) list->clear();
-      for (const bb::Literal& literal : action.precondition.literals) {
-        ground_atom(literal.atom, binding, probe);
-        const std::optional<AtomId> id = atoms.find(probe);
-        // An atom outside the index never holds: the condition is true.
-        if (id) (literal.positive ? pos : neg).push_back(*id);
-      }
-      for (const bb::Literal& effect : action.effects) {
-        ground_atom(effect.atom, binding, probe);
-        const std::optional<AtomId> id = atoms.find(probe);
-        if (id) (effect.positive ? add : del).push_back(*id);
-      }
-      if (a == kGoalAction) add.push_back(goal_atom);
-      for (std::vector<std::uint32_t>* list : {&pos, &neg, &add, &del}) sort_unique(*list);
-      // PDDL applies the deletes first: an atom both deleted and added holds.
-      std::erase_if(del,
-                    [&](std::uint32_t d) { return std::binary_search(add.begin(), add.end(), d); });
-      for (std::uint32_t atom : neg) mentioned_negatively[atom] = true;
-      out.schema.push_back(a);
-      out.bindings.add(binding);
-      out.positive.add(pos);
-      out.negative.add(neg);
-      out.adds.add(add);
-      out.deletes.add(del);
-      ++instances;
-      return true;
-    });
-    return instances;
-  };
-  for (bb::ActionId a = 0; a < domain.actions.size(); ++a)
-    if (!is_synthetic_action(domain, a)) add_instances(a, domain.actions[a]);
-  if (lifted != nullptr) {
-    // The goal as a schema without effects: its instances are enumerated
-    // as an action's are, against the relaxed-reachable atoms.
-    bb::ActionSchema goal_schema;
-    goal_schema.parameters.assign(lifted->parameters.begin(), lifted->parameters.end());
-    goal_schema.precondition = *lifted->condition;
-    if (add_instances(kGoalAction, goal_schema) == 0) return false;
-  }
-
-  out.negation.assign(out.atom_count, kNone);
-  out.fact_count = out.atom_count;
-  for (std::uint32_t atom = 0; atom < out.atom_count; ++atom) {
-    if (!mentioned_negatively[atom]) continue;
-    out.negation[atom] = static_cast<std::uint32_t>(out.fact_count++);
-    out.negated.push_back(atom);
-  }
-  std::vector<std::vector<std::uint32_t>> consumers(out.fact_count);
-  std::vector<std::uint32_t> facts;
-  for (std::uint32_t a = 0; a < out.action_count(); ++a) {
-    facts.assign(out.positive[a].begin(), out.positive[a].end());
-    for (std::uint32_t atom : out.negative[a]) facts.push_back(out.negation[atom]);
-    out.pre_facts.add(facts);
-    for (std::uint32_t f : facts) consumers[f].push_back(a);
-    if (facts.empty()) out.no_pre.push_back(a);
-    facts.assign(out.adds[a].begin(), out.adds[a].end());
-    for (std::uint32_t atom : out.deletes[a])
-      if (out.negation[atom] != kNone) facts.push_back(out.negation[atom]);
-    out.add_facts.add(facts);
-  }
-  for (const std::vector<std::uint32_t>& list : consumers) out.consumers.add(list);
-  out.goal_facts = out.positive_goals;
-  for (std::uint32_t atom : out.negative_goals) out.goal_facts.push_back(out.negation[atom]);
-  return true;
-}
+using ground::FlatLists;
+using ground::GroundTask;
+using ground::kGoalAction;
+using ground::kNone;
 
 // States as bitsets of `words` words, stored back to back; each distinct
 // state once, with the state and action it was first reached by.
@@ -552,7 +398,7 @@ ForwardSearchResult search(const bb::PlanningTask& task, std::span<const bb::Gro
   ForwardSearchResult result;
   GroundTask ground_task;
   std::vector<std::uint32_t> start;
-  if (!ground(task, state, goals, lifted, ground_task, start)) {
+  if (!ground::ground_task(task, state, goals, lifted, ground_task, start)) {
     result.outcome = ForwardSearchResult::Outcome::kExhausted;
     return result;
   }

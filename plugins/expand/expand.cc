@@ -186,7 +186,8 @@ KnowledgeSourceInfo expand_info() {
       "unexpanded-action",
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kStepExpanded,
       {},
-      {"method"}};
+      {"method"},
+      /*may_report_dead_ends=*/true};
 }
 
 knowledge_sources::KnowledgeSourceFactory expand_factory() {

@@ -13,6 +13,9 @@
 // with no constant, so a method that would bind it waits until the answer
 // is known). Data {method}; cost = the number of subtasks.
 //
+// A step no method fits has no fix: a dead end on purpose
+// (KnowledgeSourceInfo::may_report_dead_ends).
+//
 // apply, all through Plan's mutators:
 //   1. one fresh variable per method parameter (Plan::add_variable), shared
 //      by everything below;

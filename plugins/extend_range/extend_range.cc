@@ -134,8 +134,15 @@ class ExtendRange final : public KnowledgeSource {
                                           std::optional<bb::Codesignation>& scratch) const {
     const bb::StepId consumer = plan.range(range).consumer;
     const bb::PlanLiteral literal = plan.consumed_literal(range);
+    // The serendipitous case looks only at facts the world added after the
+    // range was made: a range made while the fact was already there was
+    // the planner's choice (BEGIN's fact may be clobbered before the
+    // consumer), and extending it would undo that choice over and over.
+    const bool serendipity = plan.state(plan.range(range).producer) == bb::StepState::kUnexecuted;
+    if (serendipity && !literal.positive) return {};
     std::vector<bb::CwdFactId> facts;
-    for (bb::CwdFactId f = 0; f < plan.cwd_slot_count(); ++f)
+    for (bb::CwdFactId f = serendipity ? plan.cwd_horizon(range) : 0; f < plan.cwd_slot_count();
+         ++f)
       if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate == literal.predicate &&
           plan.cwd_fact(f).args.size() == literal.args.size())
         facts.push_back(f);
@@ -184,7 +191,8 @@ KnowledgeSourceInfo extend_range_info() {
       "range's own bindings are withdrawn (or, for a negative precondition, the closed world), "
       "with no step before the consumer that could clobber it. The fix replaces the range by "
       "one from BEGIN. On by default for ranges from executed steps, whose effect has appeared "
-      "in the world; for ranges from unexecuted steps (serendipity) only on request.",
+      "in the world; for ranges from unexecuted steps (serendipity) only on request, and only to "
+      "facts the world added after the range was made.",
       std::string(common::kUnextendedRange),
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kOrderAdded |
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
@@ -193,8 +201,10 @@ KnowledgeSourceInfo extend_range_info() {
           EventKind::kStepExpanded,
       {knowledge_sources::bool_option(
           "serendipitous", false,
-          "Also extend ranges produced by unexecuted steps when the world happens to hold what "
-          "they would produce (the paper's serendipitous case: longer ranges interact more).")},
+          "Also extend ranges produced by unexecuted steps when the world has since added what "
+          "they would produce (the paper's serendipitous case: longer ranges interact more). "
+          "Positive preconditions only; facts already in the world when the range was made do "
+          "not count.")},
       {"extend"}};
 }
 

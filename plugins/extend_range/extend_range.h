@@ -24,9 +24,13 @@
 //     timed-out P is about to be excised, and extending first keeps what it
 //     achieved;
 //   - P unexecuted: the serendipitous case, only with option `serendipitous`
-//     (bool, default false). The paper (3.3.4) warns that long ranges are
-//     more likely to interact; extending also leaves P producing nothing,
-//     for excise-redundant.
+//     (bool, default false), for a positive L, and only to facts the world
+//     added after R was made (slots at or above Plan::cwd_horizon(R)). A
+//     range made while its fact already stood in the CWD was the planner's
+//     choice (BEGIN's fact may be clobbered before C); offering to extend
+//     it would let the search undo and redo that choice without end. The
+//     paper (3.3.4) warns that long ranges are more likely to interact;
+//     extending also leaves P producing nothing, for excise-redundant.
 //   Flaw::key = {C, precondition index, R, 0}, anchored at the consumer.
 //
 // The test is exact, not a heuristic: detect copies the plan's bindings

@@ -157,7 +157,8 @@ KnowledgeSourceInfo linearize_info() {
           "codesignation", {"necessary", "possible"}, "necessary",
           "When an effect's atom clobbers a protected literal: when they necessarily "
           "codesignate (the paper), or when they possibly do (TWEAK; adds the separate fix).")},
-      {"promote", "demote", "separate"}};
+      {"promote", "demote", "separate"},
+      /*may_report_dead_ends=*/true};
 }
 
 knowledge_sources::KnowledgeSourceFactory linearize_factory() {

@@ -28,6 +28,8 @@
 //             codesignate: separate() those nodes, owned by range_owner(R),
 //             so the separation goes when the range does (TWEAK's
 //             separation).
+// A threat with no fix (a range from BEGIN to END, say, under the narrow
+// reading) is a dead end on purpose (may_report_dead_ends).
 // apply returns false when the threat is gone or the constraint cannot be
 // posted.
 

@@ -226,7 +226,8 @@ KnowledgeSourceInfo reduce_info() {
            "new-in-htn", false,
            "Offer new steps also in problems with an initial task network, where a solution "
            "should hold only the actions its decomposition yields.")},
-      {"prior", "parallel", "new"}};
+      {"prior", "parallel", "new"},
+      /*may_report_dead_ends=*/true};
 }
 
 knowledge_sources::KnowledgeSourceFactory reduce_factory() {

@@ -30,6 +30,9 @@
 //             decomposition yields. Synthetic `__` actions have no effects,
 //             so they are never candidates.
 //
+// A precondition no producer and no action can establish has no fix: a
+// dead end on purpose (KnowledgeSourceInfo::may_report_dead_ends).
+//
 // Options: `prune-unreachable` (bool, true) leaves out `new` fixes of
 // actions no instance of which is reachable from the initial state when
 // deletes are ignored (reachability.h: computed by grounding, once per

@@ -26,7 +26,8 @@ const std::vector<Problem>& solvable_problems() {
       {"blocks/domain.pddl", "blocks/sussman.pddl", false},
       {"blocks/domain.pddl", "blocks/figure1.pddl", false},
       {"blocks/domain.pddl", "blocks/figure1-baby.pddl", false},
-      {"transport/domain.hddl", "transport/two-packages.hddl", true}};
+      {"transport/domain.hddl", "transport/two-packages.hddl", true},
+      {"blocks-arm/domain.pddl", "blocks-arm/sussman.pddl", false}};
   return problems;
 }
 

@@ -97,6 +97,9 @@ TEST(RunCliErrors, BadOptionValuesNameTheOption) {
   expect_usage_error(ipem({"demo", "--seed", "-1"}), "demo",
                      "--seed needs a whole number from 0 to 18446744073709551615, not '-1'");
   expect_usage_error(ipem({"demo", "--horizon"}), "demo", "--horizon needs a value");
+  expect_usage_error(ipem({"demo", "--repair-cycles", "some"}), "demo",
+                     "--repair-cycles needs a whole number from 0 to 18446744073709551615, not "
+                     "'some'");
   const Result r = ipem({"demo", "--cycle-time", "soon"});
   expect_refused(r);
   EXPECT_TRUE(r.err.starts_with("ipem: demo: --cycle-time ")) << r.err;

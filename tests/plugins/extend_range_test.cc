@@ -94,6 +94,27 @@ TEST_F(ExtendRangeFigure1, AnUnexecutedProducerIsExtendedOnlyWhenSerendipitous) 
   });
 }
 
+// The serendipitous case counts only facts that reached the CWD after the
+// range was made: a range the planner made while its fact stood in the CWD
+// was its choice, and offering to undo it would let the search loop.
+TEST_F(ExtendRangeFigure1, SerendipityIgnoresFactsThatWereThereWhenTheRangeWasMade) {
+  const auto serendipitous = make_extend_range({"serendipitous=true"});
+  // clear(a) stands in the CWD; a range for s2's clear(a) from a new step
+  // s4 move(c, a, r3) (effect 1: clear(a)), made now, is the planner's
+  // choice.
+  const bb::StepId uncover_a = add_move(plan_, "c", "a", "r3");
+  const bb::RangeId chosen = *plan_.add_range(uncover_a, 1, unstack_, 1);
+  EXPECT_EQ(plan_.cwd_horizon(chosen), plan_.cwd_slot_count());
+  const ks::Flaw unextended = flaw(unstack_, 1, chosen);
+  EXPECT_FALSE(contains(detect_all(*serendipitous, plan_), unextended));
+  // The world deletes and re-adds clear(a): a new slot, after the range.
+  world_removes(plan_, "clear", {"a"});
+  world_adds(plan_, "clear", {"a"});
+  EXPECT_GE(fact(plan_, "clear", {"a"}), plan_.cwd_horizon(chosen));
+  EXPECT_TRUE(contains(detect_all(*serendipitous, plan_), unextended));
+  EXPECT_FALSE(contains(detect_all(*extend_, plan_), unextended));  // serendipity off
+}
+
 TEST_F(ExtendRangeFigure1, NoExtensionThatAStepBeforeTheConsumerMayClobber) {
   ASSERT_TRUE(plan_.set_step_state(unstack_, bb::StepState::kExecuting));
   world_adds(plan_, "clear", {"b"});

@@ -201,6 +201,31 @@ TEST(Executive, TheHorizonAndTheCycleBudgetEndTheRun) {
   EXPECT_EQ(result.cycles, 3u);
 }
 
+// ExecutiveOptions::repair_cycles: a repair that reaches no commitment
+// within its budget makes the run start afresh, at most max_restarts times,
+// and the run still reaches the goals. Figure 1's baby strikes while the
+// plan is being made; one cycle is never enough to get anywhere after it.
+TEST(Executive, ARepairPastItsCycleBudgetStartsAfreshAndTheRunStillSucceeds) {
+  ExecutiveOptions tight;
+  tight.repair_cycles = 1;
+  tight.max_restarts = 2;
+  ExecutiveRun run(sim::read_scenario(scenario_path("figure1.scenario")), "best-first", {},
+                   std::move(tight));
+  const ExecutionResult& result = run.run();
+  ASSERT_EQ(result.outcome, ExecutionOutcome::kGoalsAchieved) << result.message << run.dump();
+  EXPECT_EQ(result.restarts, 2u) << run.dump();
+  EXPECT_LE(find_event(run.trace, 0, {Kind::kRestarted, {"within its cycle budget"}}),
+            run.trace.size())
+      << run.dump();
+
+  ExecutiveOptions never;
+  never.repair_cycles = 0;
+  ExecutiveRun patient(sim::read_scenario(scenario_path("figure1.scenario")), "best-first", {},
+                       std::move(never));
+  EXPECT_EQ(patient.run().outcome, ExecutionOutcome::kGoalsAchieved) << patient.dump();
+  EXPECT_EQ(patient.result.restarts, 0u);
+}
+
 TEST(Executive, TheSameScenarioGivesTheSameTraceForAnyThreadCount) {
   std::vector<std::vector<std::string>> traces;
   for (int threads : {1, 2, 4}) {

@@ -39,10 +39,11 @@ inline std::string shell_quoted(const std::string& text) {
   return quoted;
 }
 
-// `ipem ARGS...` with `environment` (NAME, value) pairs set for that run.
-// ctest runs tests in parallel processes: every run writes files of its own.
-inline CommandRun run_ipem(
-    const std::vector<std::string>& args,
+// `program ARGS...` with `environment` (NAME, value) pairs set for that
+// run. ctest runs tests in parallel processes: every run writes files of
+// its own.
+inline CommandRun run_program(
+    const std::string& program, const std::vector<std::string>& args,
     const std::vector<std::pair<std::string, std::string>>& environment = {}) {
   static std::atomic<int> runs{0};
   const std::string stem = "ipem_run_" + std::to_string(::getpid()) + "_" + std::to_string(++runs);
@@ -51,7 +52,7 @@ inline CommandRun run_ipem(
   const std::filesystem::path err = dir / (stem + ".err");
   std::string command;
   for (const auto& [name, value] : environment) command += name + "=" + shell_quoted(value) + " ";
-  command += shell_quoted(IPEM_BINARY);
+  command += shell_quoted(program);
   for (const std::string& arg : args) command += " " + shell_quoted(arg);
   command += " >" + shell_quoted(out.string()) + " 2>" + shell_quoted(err.string());
   const int status = std::system(command.c_str());
@@ -63,5 +64,14 @@ inline CommandRun run_ipem(
   std::filesystem::remove(err);
   return run;
 }
+
+#if defined(IPEM_BINARY)
+// `ipem ARGS...`, the build's binary.
+inline CommandRun run_ipem(
+    const std::vector<std::string>& args,
+    const std::vector<std::pair<std::string, std::string>>& environment = {}) {
+  return run_program(IPEM_BINARY, args, environment);
+}
+#endif
 
 }  // namespace ipem::test_support

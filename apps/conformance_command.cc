@@ -1,0 +1,157 @@
+// `ipem conformance [--domain D --problem P]... [--plugins DIR]... [--threads N,M]
+// [--detect-budget MS] [--no-project-domains] PLUGIN_FILE...`: the standard
+// checks of the conformance kit (docs/conformance.md) on each plugin file.
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <variant>
+#include <vector>
+
+#include "apps/command.h"
+#include "conformance/conformance.h"
+#include "knowledge_sources/loader.h"
+
+namespace ipem::apps {
+namespace {
+
+namespace fs = std::filesystem;
+namespace conf = ipem::conformance;
+
+struct Arguments {
+  conf::Options options;
+  std::vector<fs::path> files;
+};
+
+int positive(const std::string& text, const std::string& option) {
+  std::size_t used = 0;
+  int value = 0;
+  try {
+    value = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || value < 1)
+    throw UsageError(option + " wants a positive integer, not '" + text + "'");
+  return value;
+}
+
+// The module files of `dir`, by name, as the loader would take them.
+std::vector<fs::path> plugin_files(const fs::path& dir) {
+  std::error_code error;
+  if (!fs::exists(dir, error)) throw UsageError("--plugins " + dir.string() + ": no such folder");
+  if (!fs::is_directory(dir, error)) return {dir};
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, error))
+    if (entry.path().extension() == knowledge_sources::plugin_suffix())
+      files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+Arguments parse(const std::vector<std::string>& args) {
+  Arguments parsed;
+  std::vector<fs::path> domains;
+  std::vector<fs::path> problems;
+  bool any_plugins_option = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    const auto value = [&]() -> std::string {
+      if (i + 1 >= args.size()) throw UsageError(arg + " needs a value");
+      return args[++i];
+    };
+    if (arg == "--domain") {
+      domains.emplace_back(value());
+    } else if (arg == "--problem") {
+      problems.emplace_back(value());
+    } else if (arg == "--plugins") {
+      any_plugins_option = true;
+      for (const fs::path& file : plugin_files(value())) parsed.files.push_back(file);
+    } else if (arg == "--threads") {
+      parsed.options.threads.clear();
+      std::stringstream list(value());
+      for (std::string part; std::getline(list, part, ',');)
+        parsed.options.threads.push_back(positive(part, "--threads"));
+      if (parsed.options.threads.empty()) throw UsageError("--threads needs a list like 1,2");
+    } else if (arg == "--detect-budget") {
+      parsed.options.detect_budget = std::chrono::milliseconds(positive(value(), arg));
+    } else if (arg == "--no-project-domains") {
+      parsed.options.project_tasks = false;
+    } else if (!arg.empty() && arg[0] == '-') {
+      throw UsageError("unknown option '" + arg + "'");
+    } else {
+      parsed.files.emplace_back(arg);
+    }
+  }
+  if (domains.size() != problems.size())
+    throw UsageError("every --domain needs its --problem, and the other way round");
+  for (std::size_t i = 0; i < domains.size(); ++i)
+    parsed.options.tasks.push_back({domains[i], problems[i]});
+  if (parsed.files.empty() && !any_plugins_option) throw UsageError("no PLUGIN_FILE given");
+  return parsed;
+}
+
+int run_conformance(const std::vector<std::string>& args, CommandIo io) {
+  const Arguments arguments = parse(args);
+  try {
+    // Bad files are refused before the sample plans are made.
+    for (const fs::path& file : arguments.files) {
+      std::error_code error;
+      if (!fs::exists(file, error)) throw conf::InputError(file.string() + ": no such file");
+      knowledge_sources::Registry registry;
+      knowledge_sources::PluginLoader loader(registry);
+      const knowledge_sources::LoadResult loaded = loader.load_file(file);
+      if (const auto* failure = std::get_if<knowledge_sources::LoadError>(&loaded))
+        throw conf::InputError(failure->message());
+    }
+    const conf::Kit kit(arguments.options);
+    // Every report is made before any is printed: a file that fails late
+    // still gives status 2 and no half output.
+    std::vector<conf::Report> reports;
+    for (const fs::path& file : arguments.files) reports.push_back(kit.check(file));
+    bool passed = true;
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      if (i > 0) io.out << "\n";
+      reports[i].print(io.out);
+      passed = passed && reports[i].passed();
+    }
+    return passed ? kExitOk : kExitInternalError;
+  } catch (const conf::InputError& e) {
+    io.err << "ipem conformance: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+}
+
+}  // namespace
+
+Command conformance_command() {
+  return Command{
+      "conformance", "Run the standard checks on knowledge source and strategy plugins",
+      "ipem conformance [--domain D --problem P]... [--plugins DIR]... [--threads N,M]\n"
+      "                        [--detect-budget MS] [--no-project-domains] PLUGIN_FILE...",
+      "Loads each plugin file on its own and checks each knowledge source and strategy in\n"
+      "it on partial plans generated by the built-in planner from the project's example\n"
+      "domains (and from each --domain/--problem pair): metadata and option defaults;\n"
+      "detect const, deterministic and the same for every thread count; every flaw has a\n"
+      "fix (unless declared may_report_dead_ends); every fix keeps the plan well-formed,\n"
+      "removes its flaw (unless declared fixes_may_keep_flaw) and is undone exactly; no\n"
+      "exception escapes; detect within its budget on a plan of 1000 steps; for a strategy,\n"
+      "prefer a deterministic strict weak ordering and every call accepting flaw classes it\n"
+      "does not know. Prints one line per check, PASS or FAIL with the reasons, and which\n"
+      "flaw classes the sample plans covered (docs/conformance.md).\n\n"
+      "Exit status: 0 when every check passes, 1 when one fails, 2 on bad input (a missing\n"
+      "file, a file that is not a plugin, a task that cannot be read).\n\n"
+      "Options:\n"
+      "  --domain D --problem P  also generate sample plans from this task; repeatable\n"
+      "  --no-project-domains    only from the tasks given\n"
+      "  --plugins DIR           check every plugin file in DIR (or DIR itself, a file)\n"
+      "  --threads N,M           the thread counts detect must agree across (default 1,2)\n"
+      "  --detect-budget MS      the detect budget on the large plan (default 1000; skipped\n"
+      "                          in sanitizer builds unless given)\n",
+      &run_conformance};
+}
+
+}  // namespace ipem::apps

@@ -1,0 +1,31 @@
+# The conformance kit (docs/conformance.md): the standard checks of a
+# plugin, for `ipem conformance` and for plugins' own test suites. It
+# generates its sample plans with the built-in plugins, linked statically.
+add_library(ipem_conformance STATIC
+  report.cc
+  samples.cc
+  knowledge_source_checks.cc
+  strategy_checks.cc
+  conformance.cc
+)
+target_link_libraries(ipem_conformance
+  PUBLIC ipem_knowledge_sources ipem_blackboard
+  PRIVATE ipem_options ipem_scheduler ipem_pddl ipem_plugins_common
+    ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
+    ipem_plugin_excise_range_static ipem_plugin_execute_static
+    ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
+    ipem_plugin_excise_redundant_static ipem_plugin_best_first_static)
+target_include_directories(ipem_conformance PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(ipem_conformance PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(IPEM_SANITIZE)
+  target_compile_definitions(ipem_conformance PRIVATE IPEM_CONFORMANCE_SANITIZED)
+endif()
+
+# The GoogleTest side, for a plugin's own test suite: only where GoogleTest
+# is found, so that `ipem` itself never needs it.
+find_package(GTest QUIET)
+if(GTest_FOUND)
+  add_library(ipem_conformance_gtest STATIC gtest.cc)
+  target_link_libraries(ipem_conformance_gtest PUBLIC ipem_conformance GTest::gtest
+    PRIVATE ipem_options)
+endif()

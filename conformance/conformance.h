@@ -1,0 +1,65 @@
+#pragma once
+// The conformance kit (docs/conformance.md): the standard checks every
+// knowledge source and strategy plugin must pass, run on partial plans the
+// kit generates from the project's domains and the user's. Used by `ipem
+// conformance` and, through conformance/gtest.h, by a plugin's own tests.
+//
+//   ipem::conformance::Kit kit;               // generates the sample plans once
+//   Report report = kit.check("my_plugin.so");
+//   report.print(std::cout);                  // report.passed()
+
+#include <chrono>
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "conformance/checks.h"
+#include "conformance/report.h"
+#include "conformance/samples.h"
+
+namespace ipem::conformance {
+
+struct Options {
+  // The user's tasks, sampled besides the project's (or instead, below).
+  std::vector<TaskFiles> tasks;
+  bool project_tasks = true;
+  std::vector<int> threads = {1, 2};
+  // The detect budget on a plan of large_plan_steps steps. Unset: the
+  // default (kDefaultDetectBudget), which sanitizer builds skip, since their
+  // timings say nothing about the plugin.
+  std::optional<std::chrono::duration<double>> detect_budget;
+  std::size_t large_plan_steps = 1000;
+  std::size_t max_flaws_per_sample = 32;
+  GenerateOptions generate;
+};
+
+inline constexpr std::chrono::milliseconds kDefaultDetectBudget{1000};
+
+// True in builds with IPEM_SANITIZE.
+bool sanitized_build();
+
+class Kit {
+ public:
+  // Generates the sample plans. Throws InputError for a task that cannot
+  // be read, or when there is no task at all.
+  explicit Kit(const Options& options = {});
+  ~Kit();
+
+  // Loads `plugin_file` into a registry of its own and checks each of its
+  // knowledge sources and strategies. Throws InputError when the file is
+  // missing or is not a plugin (the message names the file and the reason).
+  Report check(const std::filesystem::path& plugin_file) const;
+
+  const SampleSet& samples() const { return *samples_; }
+
+ private:
+  std::unique_ptr<SampleSet> samples_;
+  CheckOptions check_options_;
+};
+
+// Kit(options).check(plugin_file).
+Report run_checks(const std::filesystem::path& plugin_file, const Options& options = {});
+
+}  // namespace ipem::conformance

@@ -1,0 +1,18 @@
+# A knowledge source plugin for ipem, built out of tree against the installed
+# SDK. See README.md.
+cmake_minimum_required(VERSION 3.25)
+project(ipem_twin_steps VERSION 1.0 LANGUAGES CXX)
+
+# The SDK of the ipem this plugin will be loaded into: CMAKE_PREFIX_PATH (or
+# ipem_DIR) names its prefix. ipem::sdk brings C++20, the headers, the
+# libraries and ipem's compile flags; IPEM_PLUGIN_API_VERSION is its API.
+find_package(ipem 0.1 REQUIRED)
+message(STATUS "ipem ${ipem_VERSION}, plugin API version ${IPEM_PLUGIN_API_VERSION}")
+
+# Builds the module twin_steps.so (installed to lib/ipem/plugins under
+# CMAKE_INSTALL_PREFIX) and the static library ipem_plugin_twin_steps_static
+# for unit tests.
+ipem_add_plugin(twin_steps SOURCES twin_steps_plugin.cc twin_steps.cc)
+foreach(target ipem_plugin_twin_steps ipem_plugin_twin_steps_static)
+  target_compile_options(${target} PRIVATE -Wall -Wextra)
+endforeach()

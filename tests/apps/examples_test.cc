@@ -1,0 +1,52 @@
+// The examples built with the project run as their comments say.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "tests/support/run_ipem.h"
+
+namespace ipem::examples_test {
+namespace {
+
+using test_support::run_program;
+
+std::size_t position(const std::string& text, const std::string& what) {
+  const std::size_t at = text.find(what);
+  EXPECT_NE(at, std::string::npos) << "no '" << what << "' in:\n" << text;
+  return at;
+}
+
+// examples/effectors/toy_arm.cc: a user's effector over a stand-in robot
+// SDK. Its first move of block a slips; the executive sees the failure,
+// times the step out, excises it and still reaches the goals.
+TEST(ToyArmExample, AFailedMoveIsExcisedAndThePlanStillSucceeds) {
+  const test_support::CommandRun run = run_program(IPEM_TOY_ARM, {});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::size_t failed = position(run.out, "the gripper opened too early");
+  const std::size_t timed_out = position(run.out, "timed out: it failed");
+  const std::size_t excised = run.out.find("-> excise", timed_out);
+  EXPECT_NE(excised, std::string::npos) << run.out;
+  const std::size_t done = position(run.out, "done: goals achieved");
+  EXPECT_LT(failed, timed_out);
+  EXPECT_LT(timed_out, excised);
+  EXPECT_LT(excised, done);
+}
+
+TEST(ToyArmExample, AProblemOutsideItsDomainIsRefusedWithExit2) {
+  const test_support::CommandRun run = run_program(
+      IPEM_TOY_ARM, {std::string(IPEM_SOURCE_DIR) + "/examples/domains/dinner/domain.hddl",
+                     std::string(IPEM_SOURCE_DIR) + "/examples/domains/dinner/sandy.hddl"});
+  EXPECT_EQ(run.exit_code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("ipem-example-toy-arm: "), std::string::npos) << run.err;
+}
+
+TEST(ToyArmExample, AMissingFileIsNamed) {
+  const test_support::CommandRun run =
+      run_program(IPEM_TOY_ARM, {"/no/such/domain.pddl", "/no/such/problem.pddl"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("/no/such/domain.pddl"), std::string::npos) << run.err;
+}
+
+}  // namespace
+}  // namespace ipem::examples_test
