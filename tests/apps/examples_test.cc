@@ -48,5 +48,42 @@ TEST(ToyArmExample, AMissingFileIsNamed) {
   EXPECT_NE(run.err.find("/no/such/domain.pddl"), std::string::npos) << run.err;
 }
 
+// examples/plugins/bind-variable, the worked example of
+// docs/writing-a-plugin.md: a step whose parameter only its effects mention
+// is never executable until the plugin binds it.
+const std::string kPaint = std::string(IPEM_SOURCE_DIR) + "/examples/plugins/bind-variable/";
+
+TEST(BindVariableExample, WithoutItTheRunCannotExecuteTheStep) {
+  const test_support::CommandRun run = test_support::run_ipem({"run", kPaint + "box.scenario"});
+  EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
+  EXPECT_NE(run.err.find("its actions can never be executed"), std::string::npos) << run.err;
+}
+
+TEST(BindVariableExample, WithItTheBoxIsPainted) {
+  const test_support::CommandRun run = test_support::run_ipem(
+      {"run", kPaint + "box.scenario", "--plugins", IPEM_BIND_VARIABLE_PLUGIN});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  const std::size_t bound = position(run.out, "unbound-variable unbound variable: argument 2");
+  const std::size_t started = position(run.out, "(paint box red)");
+  EXPECT_LT(bound, started);
+  position(run.out, "goals achieved");
+
+  const test_support::CommandRun plan = test_support::run_ipem(
+      {"plan", kPaint + "paint.pddl", kPaint + "box.pddl", "--plugins", IPEM_BIND_VARIABLE_PLUGIN});
+  EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  EXPECT_TRUE(plan.out.starts_with("(paint box red)\n")) << plan.out;
+}
+
+TEST(BindVariableExample, PassesTheConformanceKitOnItsOwnDomain) {
+  const test_support::CommandRun run =
+      test_support::run_ipem({"conformance", "--domain", kPaint + "paint.pddl", "--problem",
+                              kPaint + "box.pddl", IPEM_BIND_VARIABLE_PLUGIN});
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+  position(run.out, "knowledge source 'bind-variable'");
+  position(run.out, "result: PASS");
+  // The samples hold unbound variables, so the checks saw flaws and fixes.
+  EXPECT_EQ(run.out.find("detect-const: 0 flaws"), std::string::npos) << run.out;
+}
+
 }  // namespace
 }  // namespace ipem::examples_test

@@ -10,7 +10,10 @@
 #     `ipem plan` plans with the template strategy and the template knowledge
 #     source (also with its option that makes it find flaws);
 #  6. the installed `ipem conformance` passes both templates and every
-#     plugin in the prefix.
+#     plugin in the prefix;
+#  7. the worked example of docs/writing-a-plugin.md (bind-variable), built
+#     out of tree, makes `ipem run` execute a step it could not, and passes
+#     the kit.
 foreach(var IPEM_BINARY_DIR IPEM_SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "sdk_test.cmake: -D${var}=... is required")
@@ -149,3 +152,20 @@ run(conformance_templates MATCH "knowledge source 'twin-steps'" "strategy 'fewes
   "${prefix}/lib/ipem/plugins/fewest_fixes_first.so")
 run(conformance_builtins MATCH "result: PASS" NO_MATCH "FAIL"
   COMMAND "${ipem}" conformance --plugins "${prefix}/lib/ipem/plugins")
+
+# 7. The worked example of docs/writing-a-plugin.md, built out of tree from
+# its installed copy: `ipem run` cannot execute the paint step without it,
+# paints the box with it, and the kit passes it on its own domain.
+set(bind_source "${prefix}/share/ipem/examples/plugins/bind-variable")
+set(bind_build "${WORK_DIR}/bind-variable-build")
+run(configure_bind_variable
+  COMMAND ${CMAKE_COMMAND} -S "${bind_source}" -B "${bind_build}" ${project_args})
+run(build_bind_variable
+  COMMAND ${CMAKE_COMMAND} --build "${bind_build}" --parallel 2 ${config_args})
+run(run_without_bind_variable EXPECT_FAILURE MATCH "can never be executed"
+  COMMAND "${ipem}" run "${bind_source}/box.scenario")
+run(run_with_bind_variable MATCH "\\(paint box red\\)" "goals achieved"
+  COMMAND "${ipem}" run "${bind_source}/box.scenario" --plugins "${bind_build}/lib/ipem/plugins")
+run(conformance_bind_variable MATCH "knowledge source 'bind-variable'" "result: PASS"
+  COMMAND "${ipem}" conformance --domain "${bind_source}/paint.pddl"
+  --problem "${bind_source}/box.pddl" "${bind_build}/lib/ipem/plugins/bind_variable.so")
