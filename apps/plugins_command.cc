@@ -81,6 +81,12 @@ void print_knowledge_source(std::ostream& out, const ks::Registry& registry,
   out << "  flaw class:  " << info.flaw_class << "\n"
       << "  triggers:    " << (triggers.empty() ? "(none)" : triggers) << "\n"
       << "  fix kinds:   " << join(info.fix_kinds) << "\n";
+  // What the source does on purpose (API v4); the conformance kit holds it
+  // to exactly this.
+  std::vector<std::string> declared;
+  if (info.may_report_dead_ends) declared.push_back("may report dead ends (flaws without fix)");
+  if (info.fixes_may_keep_flaw) declared.push_back("fixes may keep their flaw");
+  if (!declared.empty()) out << "  declares:    " << join(declared) << "\n";
   print_options(out, info.options);
 }
 

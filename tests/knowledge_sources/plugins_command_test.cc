@@ -76,6 +76,21 @@ TEST(PluginsCommand, ListsTheGoodPluginFromItsMetadata) {
   EXPECT_EQ(run.out.rfind("search path:\n  build ", 0), 0u) << run.out;
 }
 
+// A source's declarations (KnowledgeSourceInfo::may_report_dead_ends,
+// fixes_may_keep_flaw) are listed when it makes any; the good test plugin
+// above makes none, and shows no such line.
+TEST(PluginsCommand, ListsWhatABuiltInSourceDeclares) {
+  const CommandRun run = run_plugins({});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const std::size_t reduce = run.out.find("\nreduce ");
+  ASSERT_NE(reduce, std::string::npos) << run.out;
+  const std::size_t declares = run.out.find("  declares:    may report dead ends", reduce);
+  EXPECT_LT(declares, run.out.find("\n\n", reduce)) << run.out;
+  const std::size_t execute = run.out.find("\nexecute ");
+  ASSERT_NE(execute, std::string::npos) << run.out;
+  EXPECT_GT(run.out.find("  declares:", execute), run.out.find("\n\n", execute)) << run.out;
+}
+
 TEST(PluginsCommand, RefusedFilesGoToStderrWithStatusTwo) {
   const CommandRun run = run_plugins(
       {"--plugins", plugin_folder("bad").string(), "--plugins", plugin_folder("good").string()});
