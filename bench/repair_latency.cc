@@ -192,14 +192,8 @@ class Planners {
     const std::shared_ptr<ks::Strategy> strategy =
         registry_.create_strategy(*index, strategy_settings);
     const ks::SearchSettings settings = strategy->search_settings();
-    std::vector<ks::GuardedKnowledgeSource> sources;
-    for (std::uint32_t i = 0; i < registry_.knowledge_sources().size(); ++i) {
-      const std::string prefix = registry_.knowledge_sources()[i].info.name + ".";
-      std::vector<std::string> own;
-      for (const std::string& setting : settings.knowledge_source_settings)
-        if (setting.starts_with(prefix)) own.push_back(setting.substr(prefix.size()));
-      sources.push_back(ks::make_guarded_knowledge_source(registry_, i, own));
-    }
+    std::vector<ks::GuardedKnowledgeSource> sources =
+        ks::make_guarded_knowledge_sources(registry_, settings.knowledge_source_settings);
     sch::SchedulerOptions options;
     options.threads = threads;
     options.pause_at_commitments = true;

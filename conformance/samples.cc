@@ -122,8 +122,7 @@ SampleSet::SampleSet(const std::vector<TaskFiles>& tasks, const GenerateOptions&
     registry_->register_static(info);
   // With their defaults, as the plugins under test are checked: the
   // classes a sample is said to hold are those these find.
-  for (std::uint32_t i = 0; i < registry_->knowledge_sources().size(); ++i)
-    sources_.push_back(ks::make_guarded_knowledge_source(*registry_, i));
+  sources_ = ks::make_guarded_knowledge_sources(*registry_);
 
   for (const TaskFiles& files : tasks) {
     std::unique_ptr<bb::PlanningTask> task;

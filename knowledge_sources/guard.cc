@@ -128,6 +128,19 @@ ApplyOutcome GuardedKnowledgeSource::apply(blackboard::Plan& plan, const Flaw& f
   return {ApplyStatus::kApplied, std::nullopt};
 }
 
+std::vector<GuardedKnowledgeSource> make_guarded_knowledge_sources(
+    const Registry& registry, std::span<const std::string> settings) {
+  std::vector<GuardedKnowledgeSource> sources;
+  for (std::uint32_t index = 0; index < registry.knowledge_sources().size(); ++index) {
+    const std::string prefix = registry.knowledge_sources()[index].info.name + ".";
+    std::vector<std::string> own;
+    for (const std::string& setting : settings)
+      if (setting.starts_with(prefix)) own.push_back(setting.substr(prefix.size()));
+    sources.push_back(make_guarded_knowledge_source(registry, index, own));
+  }
+  return sources;
+}
+
 GuardedKnowledgeSource make_guarded_knowledge_source(const Registry& registry, std::uint32_t index,
                                                      std::span<const std::string> settings) {
   std::shared_ptr<const KnowledgeSource> source = registry.create_knowledge_source(index, settings);

@@ -91,4 +91,12 @@ class GuardedKnowledgeSource {
 GuardedKnowledgeSource make_guarded_knowledge_source(const Registry& registry, std::uint32_t index,
                                                      std::span<const std::string> settings = {});
 
+// Every knowledge source of `registry`, in registry order, each created
+// with its own share of `settings`: those written "SOURCE.option=value" for
+// its name, the prefix removed (SearchSettings::knowledge_source_settings,
+// what a strategy requires). What a program that links the plugins
+// statically assembles; `ipem` also merges the user's --ks-option.
+std::vector<GuardedKnowledgeSource> make_guarded_knowledge_sources(
+    const Registry& registry, std::span<const std::string> settings = {});
+
 }  // namespace ipem::knowledge_sources

@@ -261,14 +261,8 @@ int main(int argc, char** argv) {
     const std::uint32_t strategy_index = *registry.find_strategy("best-first");
     const std::shared_ptr<ks::Strategy> strategy = registry.create_strategy(strategy_index, {});
     // Each knowledge source gets the settings the strategy asks for.
-    std::vector<ks::GuardedKnowledgeSource> sources;
-    for (std::uint32_t i = 0; i < registry.knowledge_sources().size(); ++i) {
-      const std::string prefix = registry.knowledge_sources()[i].info.name + ".";
-      std::vector<std::string> own;
-      for (const std::string& setting : strategy->search_settings().knowledge_source_settings)
-        if (setting.starts_with(prefix)) own.push_back(setting.substr(prefix.size()));
-      sources.push_back(ks::make_guarded_knowledge_source(registry, i, own));
-    }
+    std::vector<ks::GuardedKnowledgeSource> sources = ks::make_guarded_knowledge_sources(
+        registry, strategy->search_settings().knowledge_source_settings);
     const ks::StrategyEntry& entry = registry.strategies()[strategy_index];
 
     ToyArmDriver driver(arm_world(task));

@@ -332,14 +332,8 @@ RunRecord run_and_check(const RandomRun& run, const std::string& strategy_name) 
   const ks::SearchSettings search = strategy->search_settings();
   // Every knowledge source, with the settings the strategy asks of it, as
   // `ipem run` assembles them.
-  std::vector<ks::GuardedKnowledgeSource> sources;
-  for (std::uint32_t index = 0; index < registry.knowledge_sources().size(); ++index) {
-    const std::string& name = registry.knowledge_sources()[index].info.name;
-    std::vector<std::string> own;
-    for (const std::string& setting : search.knowledge_source_settings)
-      if (setting.starts_with(name + ".")) own.push_back(setting.substr(name.size() + 1));
-    sources.push_back(ks::make_guarded_knowledge_source(registry, index, own));
-  }
+  std::vector<ks::GuardedKnowledgeSource> sources =
+      ks::make_guarded_knowledge_sources(registry, search.knowledge_source_settings);
   const StrategyHandle handle{strategy, strategy_name,
                               registry.plugin_of(registry.strategies()[*strategy_index]).name};
 

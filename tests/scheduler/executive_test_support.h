@@ -59,14 +59,9 @@ struct ExecutiveRun {
     std::shared_ptr<const knowledge_sources::Strategy> chosen =
         registry.create_strategy(*registry.find_strategy(strategy), strategy_settings);
     const knowledge_sources::SearchSettings settings = chosen->search_settings();
-    std::vector<knowledge_sources::GuardedKnowledgeSource> sources;
-    for (std::uint32_t index = 0; index < registry.knowledge_sources().size(); ++index) {
-      const std::string& name = registry.knowledge_sources()[index].info.name;
-      std::vector<std::string> own;
-      for (const std::string& setting : settings.knowledge_source_settings)
-        if (setting.rfind(name + ".", 0) == 0) own.push_back(setting.substr(name.size() + 1));
-      sources.push_back(knowledge_sources::make_guarded_knowledge_source(registry, index, own));
-    }
+    std::vector<knowledge_sources::GuardedKnowledgeSource> sources =
+        knowledge_sources::make_guarded_knowledge_sources(registry,
+                                                          settings.knowledge_source_settings);
     simulator = std::make_unique<sim::Simulator>(*scenario.task, scenario.settings);
     if (options.cycle_time == 0 && scenario.cycle_time) options.cycle_time = *scenario.cycle_time;
     if (!options.horizon) options.horizon = scenario.horizon;
