@@ -15,6 +15,7 @@
 
 #include "apps/arguments.h"
 #include "apps/command.h"
+#include "apps/examples_dir.h"
 #include "apps/planner.h"
 #include "apps/run_scenario.h"
 #include "apps/run_trace.h"
@@ -144,15 +145,7 @@ std::optional<std::string> goal_unmet(const bb::PlanningTask& task, const sim::W
 
 // The built-in scenario: the paper's Figure 1, next to the installed
 // binary or in the source tree it was built from.
-fs::path demo_scenario() {
-  std::error_code ignored;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ignored);
-  const fs::path installed = exe.parent_path().parent_path() / "share/ipem/examples";
-  const fs::path base = fs::exists(installed / "scenarios/figure1.scenario", ignored)
-                            ? installed
-                            : fs::path(IPEM_SOURCE_DIR) / "examples";
-  return base / "scenarios/figure1.scenario";
-}
+fs::path demo_scenario() { return examples_dir() / "scenarios/figure1.scenario"; }
 
 // The interactive prompt, before a cycle: shows the plan, takes changes.
 class Prompt {

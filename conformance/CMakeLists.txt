@@ -6,16 +6,23 @@ add_library(ipem_conformance STATIC
   samples.cc
   knowledge_source_checks.cc
   strategy_checks.cc
+  strategy_run_checks.cc
   conformance.cc
 )
 target_link_libraries(ipem_conformance
   PUBLIC ipem_knowledge_sources ipem_blackboard
   PRIVATE ipem_options ipem_scheduler ipem_pddl ipem_plugins_common
+    ipem_solution  # the strategy checks extract and validate solutions
     ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
     ipem_plugin_excise_range_static ipem_plugin_execute_static
     ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
     ipem_plugin_excise_redundant_static ipem_plugin_best_first_static)
-target_include_directories(ipem_conformance PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed (cmake/IpemInstall.cmake), the library and everything above is
+# exported as ipem::conformance, with include/ipem instead of the tree.
+target_include_directories(ipem_conformance PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+# Where the project's tasks are in the tree. An installed kit reads those of
+# its prefix instead, which only its user's build can know (conformance.h,
+# set_project_domains_dir).
 target_compile_definitions(ipem_conformance PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(IPEM_SANITIZE)
   target_compile_definitions(ipem_conformance PRIVATE IPEM_CONFORMANCE_SANITIZED)

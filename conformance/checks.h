@@ -30,18 +30,46 @@ struct CheckOptions {
   std::size_t large_plan_steps = 1000;
   // Why the budget is skipped, when it is (e.g. a sanitizer build).
   std::string budget_skipped;
+  // Knowledge sources with each non-default option setting
+  // (option_settings): fewer flaws per sample plan, and fixes per flaw.
+  std::size_t max_flaws_per_variant = 4;
+  std::size_t max_fixes_per_variant = 4;
+  // The strategy's planning runs, one per task and thread count: each ends
+  // after run_cycles cycles or run_time of wall time, whichever comes first.
+  // A run that overruns run_time by far fails, unless check_run_time is off
+  // (sanitizer builds, whose timings say nothing about the plugin).
+  std::uint64_t run_cycles = 1000;
+  std::chrono::duration<double> run_time{1.0};
+  bool check_run_time = true;
 };
 
+// The non-default settings ("name=value") the option-variation checks try
+// for `spec`: an enum's other choices, a bool's other value, an int's or a
+// double's minimum and maximum (an unbounded side: the default -/+ 1,000;
+// each clamped to [-1,000,000, 1,000,000] within the declared range); none
+// for a string. Never the default itself.
+std::vector<std::string> option_settings(const knowledge_sources::OptionSpec& spec);
+
 // Checks metadata, detect, fixes, apply and undo of knowledge source
-// `index` of `registry`.
+// `index` of `registry`, with its defaults and with each other legal setting
+// of each option (option_settings), one at a time.
 ComponentReport check_knowledge_source(const knowledge_sources::Registry& registry,
                                        std::uint32_t index, const SampleSet& samples,
                                        const CheckOptions& options);
 
-// Checks metadata, prefer (a deterministic strict weak ordering), and that
-// every call accepts every flaw class, unknown ones included.
+// Checks metadata, prefer (a deterministic strict weak ordering), that
+// every call accepts every flaw class, unknown ones included, and that it
+// plans each of the samples' tasks with the built-in knowledge sources
+// (valid plans, deterministic run after run and for every thread count).
 ComponentReport check_strategy(const knowledge_sources::Registry& registry, std::uint32_t index,
                                const SampleSet& samples, const CheckOptions& options);
+
+// plans-tasks and run-deterministic, part of check_strategy: the strategy
+// plans each of the samples' tasks, twice with the first thread count and
+// once with each other one (strategy_run_checks.cc).
+void check_strategy_runs(const knowledge_sources::Registry& registry, std::uint32_t index,
+                         const SampleSet& samples, const CheckOptions& options,
+                         ComponentReport& report);
 
 // The flaw class the strategy checks fabricate tasks of: no plugin has it.
 inline constexpr const char* kUnknownFlawClass = "conformance-unknown-class";

@@ -32,6 +32,16 @@ Kit::Kit(const Options& options) {
   check_options_.threads = options.threads;
   check_options_.max_flaws_per_sample = options.max_flaws_per_sample;
   check_options_.large_plan_steps = options.large_plan_steps;
+  check_options_.max_flaws_per_variant = options.max_flaws_per_variant;
+  check_options_.run_cycles = options.run_cycles;
+  if (options.run_time) {
+    check_options_.run_time = *options.run_time;
+  } else if (sanitized_build()) {
+    check_options_.run_time = 10 * std::chrono::duration<double>(kDefaultRunTime);
+    check_options_.check_run_time = false;
+  } else {
+    check_options_.run_time = kDefaultRunTime;
+  }
   if (options.detect_budget) {
     check_options_.detect_budget = options.detect_budget;
   } else if (sanitized_build()) {

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -32,13 +33,45 @@ struct Options {
   std::optional<std::chrono::duration<double>> detect_budget;
   std::size_t large_plan_steps = 1000;
   std::size_t max_flaws_per_sample = 32;
+  // Knowledge sources are also checked with each other legal setting of
+  // each option (one at a time), on up to this many flaws per sample plan.
+  std::size_t max_flaws_per_variant = 4;
+  // Each strategy plans every task (plans-tasks, run-deterministic), each
+  // run ending after run_cycles cycles or run_time, whichever comes first.
+  // Unset run_time: kDefaultRunTime, ten times that in sanitizer builds,
+  // which do not fail a run for overrunning it.
+  std::uint64_t run_cycles = 1000;
+  std::optional<std::chrono::duration<double>> run_time;
   GenerateOptions generate;
 };
 
 inline constexpr std::chrono::milliseconds kDefaultDetectBudget{1000};
+inline constexpr std::chrono::milliseconds kDefaultRunTime{1000};
 
 // True in builds with IPEM_SANITIZE.
 bool sanitized_build();
+
+// Where project_tasks() finds the project's tasks (the folder that holds
+// blocks/, figure1/, ...); unset, examples/domains of the source tree the
+// kit was built from. Call it before making a Kit.
+void set_project_domains_dir(const std::filesystem::path& dir);
+
+// An installed kit reads them from share/ipem/examples/domains of its
+// prefix, which it cannot know: it was compiled before `cmake --install
+// --prefix P` put it in some P, perhaps not the one configured.
+// ipemConfig.cmake knows (it is in P) and compiles every target linking
+// ipem::conformance with IPEM_CONFORMANCE_DOMAINS_DIR, which this hands to
+// the library during static initialization: before main, and before any
+// later global of the including file. A variable of internal linkage, not
+// an inline function or a default member of Options: those would be one
+// entity defined one way in the library (built without the macro) and
+// another in its users.
+#ifdef IPEM_CONFORMANCE_DOMAINS_DIR
+namespace detail {
+[[maybe_unused]] static const bool installed_domains_dir =
+    (set_project_domains_dir(IPEM_CONFORMANCE_DOMAINS_DIR), true);
+}  // namespace detail
+#endif
 
 class Kit {
  public:

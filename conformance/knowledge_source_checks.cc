@@ -1,12 +1,17 @@
 // The checks of a knowledge source (checks.h): metadata, detect (const,
 // deterministic, the same for any thread count), fixes (present, keeping
 // the plan well-formed, removing their flaw, undone exactly), no escaping
-// exception, and the detect budget on a large plan.
+// exception, all of these again with each other legal option setting, and
+// the detect budget on a large plan.
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <memory>
+#include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -71,80 +76,98 @@ void check_metadata(const ks::KnowledgeSourceEntry& entry, CheckBuilder& check) 
   }
 }
 
+// The check lines the sample checks fill: shared by the run with the
+// defaults and the runs with each other option setting, so that the report
+// has one line per check whatever the number of settings.
+struct SampleChecks {
+  CheckBuilder detect_const{"detect-const"};
+  CheckBuilder deterministic{"detect-deterministic"};
+  CheckBuilder threads{"detect-threads"};
+  CheckBuilder has_fixes{"flaws-have-fixes"};
+  CheckBuilder well_formed{"fixes-keep-well-formed"};
+  CheckBuilder removes{"fixes-remove-flaw"};
+  CheckBuilder undo{"undo-restores-plan"};
+  CheckBuilder exceptions{"no-exceptions"};
+};
+
+// What one configuration of a source was checked on.
+struct Tally {
+  std::size_t flaws = 0;
+  std::size_t with_flaws = 0;
+  std::size_t checked_flaws = 0;
+  std::size_t dead_ends = 0;
+  std::size_t applied = 0;
+  std::size_t not_applicable = 0;
+
+  Tally& operator+=(const Tally& other) {
+    flaws += other.flaws;
+    with_flaws += other.with_flaws;
+    checked_flaws += other.checked_flaws;
+    dead_ends += other.dead_ends;
+    applied += other.applied;
+    not_applicable += other.not_applicable;
+    return *this;
+  }
+};
+
+// Runs the sample checks of one configured source: the defaults (setting
+// empty) or one other option setting, whose failures then open with
+// "with SETTING, ".
 class SourceChecker {
  public:
   SourceChecker(const ks::GuardedKnowledgeSource& source, const SampleSet& samples,
-                const CheckOptions& options)
-      : source_(source), info_(source.info()), samples_(samples), options_(options) {}
+                const CheckOptions& options, SampleChecks& checks, std::string setting,
+                std::size_t max_flaws, std::size_t max_fixes)
+      : source_(source),
+        info_(source.info()),
+        samples_(samples),
+        options_(options),
+        checks_(checks),
+        setting_(std::move(setting)),
+        max_flaws_(max_flaws),
+        max_fixes_(max_fixes) {}
 
-  void run(ComponentReport& report) {
-    std::size_t flaws = 0;
-    std::size_t with_flaws = 0;
+  Tally run() {
     for (std::size_t s = 0; s < samples_.samples().size(); ++s) {
       const std::size_t found = check_sample(s);
-      flaws += found;
-      with_flaws += found > 0 ? 1 : 0;
+      tally_.flaws += found;
+      tally_.with_flaws += found > 0 ? 1 : 0;
     }
-    const std::string looked = std::to_string(flaws) + " flaws on " + std::to_string(with_flaws) +
-                               " of " + std::to_string(samples_.samples().size()) + " plans";
-    detect_const_.set_detail(looked);
-    deterministic_.set_detail("two calls compared on every plan");
-    std::string counts;
-    for (int t : options_.threads) counts += (counts.empty() ? "" : ", ") + std::to_string(t);
-    threads_.set_detail("FlawDetector with " + counts + " threads, and one call over all steps");
-    has_fixes_.set_detail(
-        with_flaws == 0
-            ? "no flaw on any plan: nothing to check"
-            : std::to_string(checked_flaws_) + " flaws checked, " + std::to_string(dead_ends_) +
-                  " without fix" +
-                  (info_.may_report_dead_ends ? " (declared: may_report_dead_ends)" : ""));
-    const std::string applied = std::to_string(applied_) + " fixes applied, " +
-                                std::to_string(not_applicable_) + " refused by apply";
-    well_formed_.set_detail(applied);
-    removes_.set_detail(info_.fixes_may_keep_flaw ? "skipped: declared fixes_may_keep_flaw"
-                                                  : applied);
-    undo_.set_detail(std::to_string(applied_ + not_applicable_) + " undos compared by dump()");
-    exceptions_.set_detail("detect, fixes, apply and describe through the host's guard");
-    report.checks.push_back(detect_const_.take());
-    report.checks.push_back(deterministic_.take());
-    report.checks.push_back(threads_.take());
-    report.checks.push_back(has_fixes_.take());
-    report.checks.push_back(well_formed_.take());
-    report.checks.push_back(removes_.take());
-    report.checks.push_back(undo_.take());
-    report.checks.push_back(exceptions_.take());
+    return tally_;
   }
 
  private:
   // Returns the number of flaws found on sample `s`.
   std::size_t check_sample(std::size_t s) {
     const std::string& label = samples_.samples()[s].label;
-    const std::string on = "on '" + label + "': ";
+    const std::string on =
+        (setting_.empty() ? std::string() : "with " + setting_ + ", ") + "on '" + label + "': ";
     bb::Plan plan = samples_.build(s);
     const std::string before = plan.dump();
     const std::size_t mark = plan.mark();
 
     std::vector<ks::Flaw> first;
     if (const auto failure = source_.detect(plan, all_steps(plan), first)) {
-      exceptions_.fail(on + failure->message());
+      checks_.exceptions.fail(on + failure->message());
       return 0;
     }
     if (plan.mark() != mark || plan.dump() != before) {
-      detect_const_.fail(on + "detect changed the plan (" + std::to_string(plan.mark() - mark) +
-                         " events added; dump differs: " + (plan.dump() != before ? "yes" : "no") +
-                         ")");
+      checks_.detect_const.fail(
+          on + "detect changed the plan (" + std::to_string(plan.mark() - mark) +
+          " events added; dump differs: " + (plan.dump() != before ? "yes" : "no") + ")");
       return first.size();  // the plan is spoilt for the other checks
     }
     std::vector<ks::Flaw> second;
     if (const auto failure = source_.detect(plan, all_steps(plan), second)) {
-      exceptions_.fail(on + failure->message());
+      checks_.exceptions.fail(on + failure->message());
     } else if (second != first) {
-      deterministic_.fail(on + "two detect calls on the same plan gave " +
-                          std::to_string(first.size()) + " and " + std::to_string(second.size()) +
-                          " flaws" + (first.size() == second.size() ? ", not the same ones" : ""));
+      checks_.deterministic.fail(on + "two detect calls on the same plan gave " +
+                                 std::to_string(first.size()) + " and " +
+                                 std::to_string(second.size()) + " flaws" +
+                                 (first.size() == second.size() ? ", not the same ones" : ""));
     }
     check_threads(plan, first, on);
-    for (std::size_t i : spread(first.size(), options_.max_flaws_per_sample))
+    for (std::size_t i : spread(first.size(), max_flaws_))
       if (!check_fixes(plan, first, first[i], before, on)) {
         plan = samples_.build(s);  // an undo left it changed
       }
@@ -159,19 +182,22 @@ class SourceChecker {
       scheduler::FlawDetector detector(threads);
       scheduler::DetectionResult result = detector.detect(plan, list);
       for (const ks::PluginFailure& failure : result.failures)
-        exceptions_.fail(on + failure.message() + " (" + std::to_string(threads) + " threads)");
+        checks_.exceptions.fail(on + failure.message() + " (" + std::to_string(threads) +
+                                " threads)");
       if (!result.failures.empty()) return;
       if (!reference) {
         reference = result.flaws;
         if (sorted(result.flaws) != sorted(whole))
-          threads_.fail(on + "detect over blocks of 32 step ids and one call over all steps gave " +
-                        "different flaws (" + std::to_string(result.flaws.size()) + " and " +
-                        std::to_string(whole.size()) + "): each flaw must be anchored at one step");
+          checks_.threads.fail(
+              on + "detect over blocks of 32 step ids and one call over all steps gave " +
+              "different flaws (" + std::to_string(result.flaws.size()) + " and " +
+              std::to_string(whole.size()) + "): each flaw must be anchored at one step");
       } else if (result.flaws != *reference) {
-        threads_.fail(on + "FlawDetector with " + std::to_string(threads) + " and with " +
-                      std::to_string(options_.threads.front()) + " threads gave different flaws (" +
-                      std::to_string(result.flaws.size()) + " and " +
-                      std::to_string(reference->size()) + ")");
+        checks_.threads.fail(on + "FlawDetector with " + std::to_string(threads) + " and with " +
+                             std::to_string(options_.threads.front()) +
+                             " threads gave different flaws (" +
+                             std::to_string(result.flaws.size()) + " and " +
+                             std::to_string(reference->size()) + ")");
       }
     }
   }
@@ -179,21 +205,21 @@ class SourceChecker {
   // False when the plan could not be restored (the caller rebuilds it).
   bool check_fixes(bb::Plan& plan, const std::vector<ks::Flaw>& flaws, const ks::Flaw& flaw,
                    const std::string& before, const std::string& on) {
-    ++checked_flaws_;
+    ++tally_.checked_flaws;
     const std::string flaw_name = flaw_text(source_, plan, flaw);
     ks::FixesOutcome outcome = source_.fixes(plan, flaw);
     if (outcome.failure) {
-      exceptions_.fail(on + outcome.failure->message());
+      checks_.exceptions.fail(on + outcome.failure->message());
       return true;
     }
     if (outcome.fixes.empty()) {
-      ++dead_ends_;
+      ++tally_.dead_ends;
       if (!info_.may_report_dead_ends)
-        has_fixes_.fail(on + "flaw " + flaw_name +
-                        " has no fix (set may_report_dead_ends if that is on purpose)");
+        checks_.has_fixes.fail(on + "flaw " + flaw_name +
+                               " has no fix (set may_report_dead_ends if that is on purpose)");
       return true;
     }
-    const std::size_t count = std::min(outcome.fixes.size(), options_.max_fixes_per_flaw);
+    const std::size_t count = std::min(outcome.fixes.size(), max_fixes_);
     for (std::size_t i = 0; i < count; ++i) {
       const ks::Fix& fix = outcome.fixes[i];
       const std::string what = on + fix_text(info_, fix, i) + " of flaw " + flaw_name;
@@ -209,36 +235,38 @@ class SourceChecker {
       if (plan.mark() < mark) {
         // Only undo can shorten the log: apply took back events that were
         // there before it, which no mark of the host's can restore.
-        undo_.fail(what + ": apply undid events from before its mark, so it cannot be undone");
+        checks_.undo.fail(what +
+                          ": apply undid events from before its mark, so it cannot be undone");
         return false;
       }
       if (applied.status != ks::ApplyStatus::kApplied) {
         if (applied.failure)
-          exceptions_.fail(on + applied.failure->message());
+          checks_.exceptions.fail(on + applied.failure->message());
         else
-          ++not_applicable_;
+          ++tally_.not_applicable;
       } else {
-        ++applied_;
+        ++tally_.applied;
         const std::vector<std::string> defects = bb::check_well_formed(plan);
         if (!defects.empty())
-          well_formed_.fail(what + " leaves the plan ill-formed: " + defects.front());
+          checks_.well_formed.fail(what + " leaves the plan ill-formed: " + defects.front());
         std::vector<ks::Flaw> after;
         if (const auto failure = source_.detect(plan, all_steps(plan), after)) {
-          exceptions_.fail(on + failure->message() + " (after " + fix_text(info_, fix, i) + ")");
+          checks_.exceptions.fail(on + failure->message() + " (after " + fix_text(info_, fix, i) +
+                                  ")");
         } else if (!info_.fixes_may_keep_flaw &&
                    std::find(after.begin(), after.end(), flaw) != after.end()) {
-          removes_.fail(what +
-                        " leaves that flaw in the plan (set fixes_may_keep_flaw if on purpose)");
+          checks_.removes.fail(
+              what + " leaves that flaw in the plan (set fixes_may_keep_flaw if on purpose)");
         }
         plan.undo_to(mark);
       }
       if (plan.mark() != mark || plan.dump() != before) {
-        undo_.fail(what + ": undoing it to its mark does not restore the plan");
+        checks_.undo.fail(what + ": undoing it to its mark does not restore the plan");
         return false;
       }
       std::vector<ks::Flaw> again;
       if (!source_.detect(plan, all_steps(plan), again) && again != flaws)
-        undo_.fail(what + ": after undoing it detect finds other flaws than before");
+        checks_.undo.fail(what + ": after undoing it detect finds other flaws than before");
     }
     return true;
   }
@@ -247,19 +275,60 @@ class SourceChecker {
   const ks::KnowledgeSourceInfo& info_;
   const SampleSet& samples_;
   const CheckOptions& options_;
-  CheckBuilder detect_const_{"detect-const"};
-  CheckBuilder deterministic_{"detect-deterministic"};
-  CheckBuilder threads_{"detect-threads"};
-  CheckBuilder has_fixes_{"flaws-have-fixes"};
-  CheckBuilder well_formed_{"fixes-keep-well-formed"};
-  CheckBuilder removes_{"fixes-remove-flaw"};
-  CheckBuilder undo_{"undo-restores-plan"};
-  CheckBuilder exceptions_{"no-exceptions"};
-  std::size_t checked_flaws_ = 0;
-  std::size_t dead_ends_ = 0;
-  std::size_t applied_ = 0;
-  std::size_t not_applicable_ = 0;
+  SampleChecks& checks_;
+  std::string setting_;
+  std::size_t max_flaws_;
+  std::size_t max_fixes_;
+  Tally tally_;
 };
+
+// The details of the sample checks: what the defaults were checked on, and
+// how many other option settings (`variants`) were checked the same way.
+void finish_sample_checks(SampleChecks& checks, const ks::KnowledgeSourceInfo& info,
+                          const CheckOptions& options, const SampleSet& samples,
+                          const Tally& defaults, std::size_t settings, const Tally& variants,
+                          ComponentReport& report) {
+  const std::string plans = std::to_string(samples.samples().size());
+  const std::string other =
+      std::to_string(settings) + " other option setting" + (settings == 1 ? "" : "s");
+  // "; with 2 other option settings (up to 4 flaws per plan): 40 more".
+  const auto also = [&](std::optional<std::size_t> more, const char* what = "") {
+    if (settings == 0) return std::string();
+    if (!more) return "; the same with " + other;
+    return "; with " + other + " (up to " + std::to_string(options.max_flaws_per_variant) +
+           " flaws per plan): " + std::to_string(*more) + " more" + what;
+  };
+  checks.detect_const.set_detail(std::to_string(defaults.flaws) + " flaws on " +
+                                 std::to_string(defaults.with_flaws) + " of " + plans + " plans" +
+                                 also(variants.flaws));
+  checks.deterministic.set_detail("two calls compared on every plan" + also(std::nullopt));
+  std::string counts;
+  for (int t : options.threads) counts += (counts.empty() ? "" : ", ") + std::to_string(t);
+  checks.threads.set_detail("FlawDetector with " + counts +
+                            " threads, and one call over all steps" + also(std::nullopt));
+  checks.has_fixes.set_detail(
+      defaults.with_flaws + variants.with_flaws == 0
+          ? "no flaw on any plan: nothing to check" + also(std::nullopt)
+          : std::to_string(defaults.checked_flaws) + " flaws checked, " +
+                std::to_string(defaults.dead_ends) + " without fix" +
+                (info.may_report_dead_ends ? " (declared: may_report_dead_ends)" : "") +
+                also(variants.checked_flaws));
+  const std::string applied = std::to_string(defaults.applied) + " fixes applied, " +
+                              std::to_string(defaults.not_applicable) + " refused by apply" +
+                              also(variants.applied, " applied");
+  checks.well_formed.set_detail(applied);
+  checks.removes.set_detail(info.fixes_may_keep_flaw ? "skipped: declared fixes_may_keep_flaw"
+                                                     : applied);
+  checks.undo.set_detail(std::to_string(defaults.applied + defaults.not_applicable) +
+                         " undos compared by dump()" +
+                         also(variants.applied + variants.not_applicable));
+  checks.exceptions.set_detail("detect, fixes, apply and describe through the host's guard" +
+                               also(std::nullopt));
+  for (CheckBuilder* check :
+       {&checks.detect_const, &checks.deterministic, &checks.threads, &checks.has_fixes,
+        &checks.well_formed, &checks.removes, &checks.undo, &checks.exceptions})
+    report.checks.push_back(check->take());
+}
 
 CheckResult check_budget(const ks::GuardedKnowledgeSource& source, const SampleSet& samples,
                          const CheckOptions& options) {
@@ -292,6 +361,64 @@ CheckResult check_budget(const ks::GuardedKnowledgeSource& source, const SampleS
 
 }  // namespace
 
+std::vector<std::string> option_settings(const ks::OptionSpec& spec) {
+  constexpr double kLimit = 1'000'000;
+  constexpr double kUnbounded = 1'000;
+  std::vector<std::string> values;
+  ks::OptionValues defaults;
+  try {
+    defaults = ks::OptionValues::parse("option", std::span(&spec, 1), {});
+  } catch (const std::exception&) {
+    return {};  // a bad default fails metadata
+  }
+  // An end of the declared range, kept within kLimit and within the range.
+  const auto end = [&](std::optional<double> bound, double fallback) {
+    double v = std::clamp(bound.value_or(fallback), -kLimit, kLimit);
+    if (spec.minimum) v = std::max(v, *spec.minimum);
+    if (spec.maximum) v = std::min(v, *spec.maximum);
+    return v;
+  };
+  switch (spec.type) {
+    case ks::OptionType::kEnum:
+      for (const std::string& choice : spec.choices)
+        if (choice != defaults.get_string(spec.name)) values.push_back(choice);
+      break;
+    case ks::OptionType::kBool:
+      values.emplace_back(defaults.get_bool(spec.name) ? "false" : "true");
+      break;
+    case ks::OptionType::kInt: {
+      const double d = static_cast<double>(defaults.get_int(spec.name));
+      for (double v : {std::ceil(end(spec.minimum, d - kUnbounded)),
+                       std::floor(end(spec.maximum, d + kUnbounded))})
+        if (v != d) values.push_back(std::to_string(static_cast<long long>(v)));
+      break;
+    }
+    case ks::OptionType::kDouble: {
+      const double d = defaults.get_double(spec.name);
+      for (double v : {end(spec.minimum, d - kUnbounded), end(spec.maximum, d + kUnbounded)}) {
+        if (v == d) continue;
+        char text[32];
+        const auto written = std::to_chars(text, text + sizeof text, v);
+        values.emplace_back(text, written.ptr);
+      }
+      break;
+    }
+    case ks::OptionType::kString:
+      break;
+  }
+  std::vector<std::string> settings;
+  for (const std::string& value : values) {
+    const std::string setting = spec.name + "=" + value;
+    if (std::find(settings.begin(), settings.end(), setting) != settings.end()) continue;
+    try {  // only legal values
+      ks::OptionValues::parse("option", std::span(&spec, 1), std::span(&setting, 1));
+      settings.push_back(setting);
+    } catch (const std::exception&) {
+    }
+  }
+  return settings;
+}
+
 ComponentReport check_knowledge_source(const ks::Registry& registry, std::uint32_t index,
                                        const SampleSet& samples, const CheckOptions& options) {
   const ks::KnowledgeSourceEntry& entry = registry.knowledge_sources()[index];
@@ -309,8 +436,57 @@ ComponentReport check_knowledge_source(const ks::Registry& registry, std::uint32
   metadata.set_detail("name, version, description, flaw class, fix kinds, options and defaults");
   report.checks.push_back(metadata.take());
   if (!instance) return report;  // nothing else can run
-  const ks::GuardedKnowledgeSource source(instance, registry.plugin_of(entry).name, index);
-  SourceChecker(source, samples, options).run(report);
+  const std::string plugin = registry.plugin_of(entry).name;
+  const ks::GuardedKnowledgeSource source(instance, plugin, index);
+  SampleChecks checks;
+  const Tally defaults = SourceChecker(source, samples, options, checks, "",
+                                       options.max_flaws_per_sample, options.max_fixes_per_flaw)
+                             .run();
+
+  // Each other legal setting, one option at a time, the rest defaults.
+  CheckBuilder accepted("options-accepted");
+  std::vector<std::string> tried;
+  std::size_t refused = 0;
+  Tally variants;
+  for (const ks::OptionSpec& spec : entry.info.options) {
+    if (ks::check_option_spec(spec)) continue;  // metadata says why
+    for (const std::string& setting : option_settings(spec)) {
+      std::shared_ptr<const ks::KnowledgeSource> variant;
+      try {
+        variant = registry.create_knowledge_source(index, std::span(&setting, 1));
+      } catch (const std::exception& e) {
+        ++refused;
+        accepted.fail("the factory fails with " + setting + ", a legal value: " + e.what());
+        continue;
+      }
+      if (variant->info() != entry.info) {
+        accepted.fail("with " + setting +
+                      ", info() of the instance differs from the info registered");
+        continue;
+      }
+      tried.push_back(setting);
+      const ks::GuardedKnowledgeSource guarded(variant, plugin, index);
+      variants += SourceChecker(guarded, samples, options, checks, setting,
+                                options.max_flaws_per_variant, options.max_fixes_per_variant)
+                      .run();
+    }
+  }
+  std::string listed;
+  for (std::size_t i = 0; i < tried.size() && i < 6; ++i)
+    listed += (listed.empty() ? "" : ", ") + tried[i];
+  if (tried.size() > 6) listed += ", ...";
+  if (entry.info.options.empty())
+    accepted.set_detail("no options declared");
+  else if (tried.empty() && refused == 0)
+    accepted.set_detail("only string options: checked with their defaults");
+  else
+    accepted.set_detail(std::to_string(tried.size() + refused) + " other setting" +
+                        (tried.size() + refused == 1 ? "" : "s") + ", one option at a time" +
+                        (refused ? ", " + std::to_string(refused) + " refused" : "") +
+                        (listed.empty() ? "" : ": " + listed));
+  report.checks.push_back(accepted.take());
+  finish_sample_checks(checks, entry.info, options, samples, defaults, tried.size(), variants,
+                       report);
   report.checks.push_back(check_budget(source, samples, options));
   return report;
 }

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "blackboard/pddl/reader.h"
+#include "conformance/conformance.h"  // set_project_domains_dir
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/scheduler.h"
@@ -92,10 +93,21 @@ std::optional<bb::GroundAtom> ground(const bb::Plan& plan, const bb::PlanLiteral
   return atom;
 }
 
+// Set by an installed kit's users (conformance.h); a function's static, since
+// they set it during static initialization.
+fs::path& project_domains_dir() {
+  static fs::path dir;
+  return dir;
+}
+
 }  // namespace
 
+void set_project_domains_dir(const fs::path& dir) { project_domains_dir() = dir; }
+
 std::vector<TaskFiles> project_tasks() {
-  const fs::path root = fs::path(IPEM_SOURCE_DIR) / "examples" / "domains";
+  const fs::path root = project_domains_dir().empty()
+                            ? fs::path(IPEM_SOURCE_DIR) / "examples" / "domains"
+                            : project_domains_dir();
   const std::vector<std::pair<std::string, std::string>> wanted = {
       {"blocks/domain.pddl", "blocks/sussman.pddl"},
       {"blocks/domain.pddl", "blocks/figure1.pddl"},

@@ -82,6 +82,13 @@ class SampleSet {
 
   const std::vector<Sample>& samples() const { return samples_; }
   const std::vector<std::string>& task_labels() const { return labels_; }
+  // The tasks, read and prepared (prepare_hierarchical_task), in the order
+  // of task_labels(); and the registry of the built-in plugins, linked
+  // statically, that made the samples (the strategy checks plan with its
+  // knowledge sources).
+  std::size_t task_count() const { return tasks_.size(); }
+  const blackboard::PlanningTask& task(std::size_t index) const { return *tasks_.at(index); }
+  const knowledge_sources::Registry& builtin_registry() const { return *registry_; }
   // Sample `index`'s plan, rebuilt from its recipe.
   blackboard::Plan build(std::size_t index) const;
   // A plan of about `steps` steps over sample `index`'s task, by a

@@ -1,13 +1,15 @@
 // The checks of a strategy (checks.h): metadata; prefer a strict weak
 // ordering and every call deterministic, on agenda entries sampled from the
 // kit's plans; every call accepting tasks of a flaw class nobody registered;
-// no escaping exception.
+// no escaping exception. The planning runs (plans-tasks, run-deterministic)
+// are in strategy_run_checks.cc.
 
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -189,7 +191,7 @@ class StrategyChecker {
 }  // namespace
 
 ComponentReport check_strategy(const ks::Registry& registry, std::uint32_t index,
-                               const SampleSet& samples, const CheckOptions& /*options*/) {
+                               const SampleSet& samples, const CheckOptions& options) {
   const ks::StrategyEntry& entry = registry.strategies()[index];
   const ks::StrategyInfo& info = entry.info;
   ComponentReport report{"strategy", info.name, {}};
@@ -230,6 +232,7 @@ ComponentReport check_strategy(const ks::Registry& registry, std::uint32_t index
   report.checks.push_back(metadata.take());
   if (!strategy) return report;
   StrategyChecker(*strategy, samples).run(report);
+  check_strategy_runs(registry, index, samples, options, report);
   return report;
 }
 

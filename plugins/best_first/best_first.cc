@@ -314,7 +314,8 @@ ks::StrategyInfo best_first_info() {
                        "below-compound",
                        "HTN: hold an open condition while any unexpanded compound step may come "
                        "before its consumer, or only while one whose decompositions can produce "
-                       "the literal may."),
+                       "the literal may (reduce does not report those yet, so this holds "
+                       "nothing more)."),
        ks::enum_option("expansion-order", {"earliest", "fewest-fixes"}, "earliest",
                        "HTN: among compound steps that are not forced, expand first the one with "
                        "the fewest compound steps necessarily before it, or follow the flaw "

@@ -53,7 +53,8 @@ inline blackboard::StepId conflict_clobberer(const knowledge_sources::Flaw& flaw
 // possibly before its consumer may still come to produce once expanded
 // (its task's decompositions contain an action with an effect of the
 // literal's predicate and sign, task_effects.h): its fixes are not all known
-// yet, so strategies hold it while other work remains. A compound whose
+// yet. reduce does not report it then (plugins/reduce/reduce.h); with
+// `any_compound`, strategies hold the ones it does report. A compound whose
 // arguments codesignate with an Ivar counts only when it may produce the
 // literal, whatever `any_compound` says: it cannot be expanded before
 // sensing, and the sensing action may be what needs the precondition. In an HTN plan

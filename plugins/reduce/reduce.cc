@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "blackboard/plan_names.h"
+#include "plugins/common/flaw_classes.h"
 #include "plugins/common/literal_match.h"
 #include "plugins/reduce/closed_world.h"
 #include "plugins/reduce/reachability.h"
@@ -74,6 +75,13 @@ class Reduce final : public KnowledgeSource {
 
   void detect(const bb::Plan& plan, StepRange steps, std::vector<Flaw>& out) const override {
     const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
+    // Without `new` (an HTN problem) an expansion is the only source of new
+    // producers, so while a compound step that may produce the precondition
+    // may still come before its consumer, the fixes below are not all the
+    // precondition will ever have: committing to one, or calling none a
+    // dead end, would lose plans under any strategy. Such a precondition is
+    // not a flaw yet; it becomes one once those compounds are expanded.
+    const bool fixes_may_grow = !new_allowed(plan);
     std::vector<bool> covered;
     for (bb::StepId step = steps.first; step < last; ++step) {
       if (!is_consumer(plan, step)) continue;
@@ -81,8 +89,13 @@ class Reduce final : public KnowledgeSource {
       for (bb::RangeId r : plan.ranges_consumed_by(step))
         if (plan.range_alive(r) && plan.range(r).precondition < covered.size())
           covered[plan.range(r).precondition] = true;
-      for (std::uint32_t i = 0; i < covered.size(); ++i)
-        if (!covered[i]) out.push_back(Flaw{0, {step, i, 0, 0}});
+      for (std::uint32_t i = 0; i < covered.size(); ++i) {
+        if (covered[i]) continue;
+        const Flaw flaw{0, {step, i, 0, 0}};
+        if (fixes_may_grow && common::awaits_expansion(plan, flaw, /*any_compound=*/false))
+          continue;
+        out.push_back(flaw);
+      }
     }
   }
 

@@ -5,6 +5,12 @@
 // Flaw: a live step that is END, or primitive and not yet executing, with
 // a precondition no live range consumes. An executing or timed-out step's
 // preconditions mattered when it started, so they are not flaws any more.
+// Without `new` fixes (an HTN problem) a precondition is not a flaw yet
+// while an unexpanded compound step whose decompositions may produce it may
+// come before its consumer (common::awaits_expansion with any_compound
+// off): only expansions add producers there, so its fixes would not be all
+// it will ever have, and a strategy committing to one, or taking none for
+// a dead end, would lose plans.
 //   Flaw::key = {consumer step, precondition index, 0, 0}, anchored at the
 //   consumer.
 //

@@ -30,8 +30,10 @@ ipem_add_test(example_tests SOURCES examples_test.cc bind_variable_test.cc
   LIBS ipem_plugin_bind_variable_static ipem_pddl)
 target_compile_definitions(example_tests PRIVATE
   IPEM_TOY_ARM="$<TARGET_FILE:ipem-example-toy-arm>"
-  IPEM_BIND_VARIABLE_PLUGIN="$<TARGET_FILE:ipem_plugin_bind_variable>")
+  IPEM_BIND_VARIABLE_PLUGIN="$<TARGET_FILE:ipem_plugin_bind_variable>"
+  IPEM_FEWEST_FIXES_FIRST_PLUGIN="$<TARGET_FILE:ipem_plugin_fewest_fixes_first>")
 add_dependencies(example_tests ipem ipem-example-toy-arm ipem_plugin_bind_variable
+  ipem_plugin_fewest_fixes_first
   ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand
   ipem_plugin_ipem_strategy ipem_plugin_best_first
   ipem_plugin_excise_range ipem_plugin_extend_range ipem_plugin_excise_timed_out

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "tests/support/run_ipem.h"
 
@@ -83,6 +84,30 @@ TEST(BindVariableExample, PassesTheConformanceKitOnItsOwnDomain) {
   position(run.out, "result: PASS");
   // The samples hold unbound variables, so the checks saw flaws and fixes.
   EXPECT_EQ(run.out.find("detect-const: 0 flaws"), std::string::npos) << run.out;
+}
+
+// examples/templates/strategy, also built in the tree: loaded with --plugins,
+// it plans PDDL and HDDL tasks, and the plans validate. The HTN task is the
+// one it once called unsolvable, before reduce stopped reporting open
+// preconditions that a compound step may still produce (reduce.h).
+TEST(FewestFixesFirstTemplate, PlansPddlAndHtnTasksWithValidPlans) {
+  const std::string domains = std::string(IPEM_SOURCE_DIR) + "/examples/domains/";
+  for (const auto& [domain, problem] :
+       {std::pair<std::string, std::string>{"blocks/domain.pddl", "blocks/sussman.pddl"},
+        {"figure1/domain.pddl", "figure1/problem.pddl"},
+        {"transport/domain.hddl", "transport/two-packages.hddl"}}) {
+    SCOPED_TRACE(problem);
+    const std::string file = ::testing::TempDir() + "/fewest-fixes-first-plan.txt";
+    const test_support::CommandRun planned = test_support::run_ipem(
+        {"plan", domains + domain, domains + problem, "-o", file, "--plugins",
+         IPEM_FEWEST_FIXES_FIRST_PLUGIN, "--strategy", "fewest-fixes-first", "--time-limit", "60"});
+    ASSERT_EQ(planned.exit_code, 0) << planned.err;
+    position(planned.err, "strategy: fewest-fixes-first");
+    const test_support::CommandRun valid =
+        test_support::run_ipem({"validate", domains + domain, domains + problem, file});
+    EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+    EXPECT_EQ(valid.out, "valid\n");
+  }
 }
 
 }  // namespace

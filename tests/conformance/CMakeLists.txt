@@ -12,6 +12,7 @@ endforeach()
 
 ipem_add_test(conformance_tests
   SOURCES broken_plugin_test.cc builtin_plugins_test.cc conformance_command_test.cc
+    option_settings_test.cc
   LIBS ipem_conformance ipem_knowledge_sources)
 target_compile_definitions(conformance_tests PRIVATE
   IPEM_BROKEN_PLUGIN="$<TARGET_FILE:ipem_plugin_conformance_broken>"
@@ -23,7 +24,8 @@ add_dependencies(conformance_tests ipem ipem_plugin_conformance_broken ${builtin
 # one test per check (run as one ctest test, since each check test would
 # otherwise recompute the plugin's report in a process of its own).
 add_executable(conformance_gtest_tests gtest_adapter_test.cc)
-target_link_libraries(conformance_gtest_tests PRIVATE ipem_conformance_gtest ipem_options)
+target_link_libraries(conformance_gtest_tests PRIVATE ipem_conformance_gtest ipem_conformance
+  ipem_options)
 target_compile_definitions(conformance_gtest_tests PRIVATE
   IPEM_PLUGIN_FILE="$<TARGET_FILE:ipem_plugin_reduce>")
 add_dependencies(conformance_gtest_tests ipem_plugin_reduce)

@@ -4,7 +4,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <memory>
+#include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -19,14 +22,16 @@ namespace ks = ipem::knowledge_sources;
 
 // How each broken knowledge source misbehaves.
 enum class Fault {
-  kMutatingDetect,    // detect adds a step to the plan
-  kNondeterministic,  // detect numbers its flaws with a counter
-  kNoFix,             // fixes() is empty, and no dead ends are declared
-  kIllFormed,         // apply withdraws a live range's bindings
-  kKeepsFlaw,         // apply changes nothing and says it applied
-  kNotUndoable,       // apply takes back an event from before its mark
-  kThrows,            // detect, fixes or apply throw, by plan and flaw
-  kSlowDetect,        // detect sleeps on large plans
+  kMutatingDetect,     // detect adds a step to the plan
+  kNondeterministic,   // detect numbers its flaws with a counter
+  kNoFix,              // fixes() is empty, and no dead ends are declared
+  kIllFormed,          // apply withdraws a live range's bindings
+  kKeepsFlaw,          // apply changes nothing and says it applied
+  kNotUndoable,        // apply takes back an event from before its mark
+  kThrows,             // detect, fixes or apply throw, by plan and flaw
+  kSlowDetect,         // detect sleeps on large plans
+  kNone,               // conformant; its factory refuses strict=true, a legal value
+  kCostZeroKeepsFlaw,  // with cost=0 (legal, not the default) apply changes nothing
 };
 
 ks::KnowledgeSourceInfo info_of(const std::string& name, const std::string& description) {
@@ -37,7 +42,8 @@ ks::KnowledgeSourceInfo info_of(const std::string& name, const std::string& desc
 
 class Broken final : public ks::KnowledgeSource {
  public:
-  Broken(ks::KnowledgeSourceInfo info, Fault fault) : info_(std::move(info)), fault_(fault) {}
+  Broken(ks::KnowledgeSourceInfo info, Fault fault, std::int64_t cost = 1)
+      : info_(std::move(info)), fault_(fault), cost_(cost) {}
   const ks::KnowledgeSourceInfo& info() const override { return info_; }
 
   // One flaw per live step (so END gives one on every plan), key {step};
@@ -65,7 +71,7 @@ class Broken final : public ks::KnowledgeSource {
     if (fault_ == Fault::kNoFix) return {};
     if (fault_ == Fault::kThrows && flaw.key[0] % 2 == 1)
       throw std::runtime_error("fixes fails on odd steps");
-    return {ks::Fix{0, {flaw.key[0], flaw.key[1], 0, 0, 0, 0}, true, 0}};
+    return {ks::Fix{0, {flaw.key[0], flaw.key[1], 0, 0, 0, 0}, true, static_cast<double>(cost_)}};
   }
 
   bool apply(bb::Plan& plan, const ks::Flaw& flaw, const ks::Fix&) const override {
@@ -80,6 +86,9 @@ class Broken final : public ks::KnowledgeSource {
         return true;
       case Fault::kThrows:
         throw std::logic_error("apply fails always");
+      case Fault::kCostZeroKeepsFlaw:
+        if (cost_ == 0) return true;
+        return plan.remove_step(flaw.key[0]);
       default:
         // A harmless, undoable change that removes the flaw: the step is
         // gone (BEGIN and END cannot go, so their flaws have no such fix).
@@ -94,6 +103,7 @@ class Broken final : public ks::KnowledgeSource {
  private:
   ks::KnowledgeSourceInfo info_;
   Fault fault_;
+  std::int64_t cost_;
   mutable std::atomic<std::uint32_t> counter_{0};
 };
 
@@ -106,16 +116,58 @@ void add_source(ks::Registrar& registrar, const std::string& name, Fault fault,
   });
 }
 
+// Conformant with its defaults; misbehaving with one legal setting.
+void add_option_sources(ks::Registrar& registrar) {
+  ks::KnowledgeSourceInfo refused = info_of("option-refused", "Its factory refuses strict=true.");
+  refused.options = {ks::bool_option("strict", false, "Refused by the factory when set.")};
+  registrar.add_knowledge_source(refused, [refused](const ks::OptionValues& options) {
+    if (options.get_bool("strict")) throw std::invalid_argument("strict mode is not implemented");
+    return std::make_unique<Broken>(refused, Fault::kNone);
+  });
+  ks::KnowledgeSourceInfo cost =
+      info_of("option-keeps-flaw", "With cost=0 its fix changes nothing.");
+  cost.options = {ks::int_option("cost", 1, "The cost of its fix.", 0, 10)};
+  registrar.add_knowledge_source(cost, [cost](const ks::OptionValues& options) {
+    return std::make_unique<Broken>(cost, Fault::kCostZeroKeepsFlaw, options.get_int("cost"));
+  });
+}
+
 // How each broken strategy misbehaves.
 enum class Misrule {
   kNotStrictWeak,  // prefer is <= on the flaw: reflexive, not asymmetric
   kUnknownThrows,  // throws on a flaw class it does not know
+  // Within a run a strict weak order, answering twice the same; but every
+  // other run (a global counter, advanced by begin_run) the reverse one.
+  kRunCounter,
+  // Asks for a knowledge source setting that no value of the option allows.
+  kImpossibleSettings,
+  // begin_run sleeps well past the deadline it is given.
+  kIgnoresDeadline,
+  // Best-first whose estimate drops every plan of more than four steps as a
+  // dead end (an inadmissible pruning rule): it reports a task that needs
+  // more steps as having no plan.
+  kGivesUpEarly,
 };
+
+std::atomic<std::uint32_t> runs_begun{0};
 
 class BrokenStrategy final : public ks::Strategy {
  public:
   explicit BrokenStrategy(Misrule rule) : rule_(rule) {}
-  ks::SearchSettings search_settings() const override { return {}; }
+  ks::SearchSettings search_settings() const override {
+    ks::SearchSettings settings;
+    if (rule_ == Misrule::kImpossibleSettings)
+      settings.knowledge_source_settings = {"reduce.prune-unreachable=maybe"};
+    return settings;
+  }
+  void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const override {
+    reversed_ = runs_begun++ % 2 == 1;
+    // Once (the first run with a deadline), past three times its budget.
+    static std::atomic<bool> slept{false};
+    if (rule_ == Misrule::kIgnoresDeadline && deadline && !slept.exchange(true))
+      std::this_thread::sleep_until(*deadline + 2 * (*deadline - std::chrono::steady_clock::now()) +
+                                    std::chrono::milliseconds(300));
+  }
   bool ready(const bb::Plan&, const ks::AgendaEntry& task) const override {
     check(task);
     return true;
@@ -124,7 +176,13 @@ class BrokenStrategy final : public ks::Strategy {
     check(a);
     check(b);
     if (rule_ == Misrule::kNotStrictWeak) return a.flaw() <= b.flaw();
+    if (rule_ == Misrule::kRunCounter && reversed_) return b.flaw() < a.flaw();
     return a.flaw() < b.flaw();
+  }
+  double evaluate(const bb::Plan& plan,
+                  std::span<const ks::AgendaEntry* const> agenda) const override {
+    if (rule_ == Misrule::kGivesUpEarly && plan.live_steps().size() > 4 + 2) return ks::kDeadEnd;
+    return ks::Strategy::evaluate(plan, agenda);
   }
 
  private:
@@ -138,6 +196,7 @@ class BrokenStrategy final : public ks::Strategy {
     throw std::out_of_range("unknown flaw class '" + std::string(task.flaw_class()) + "'");
   }
   Misrule rule_;
+  mutable bool reversed_ = false;
 };
 
 void add_strategy(ks::Registrar& registrar, const std::string& name, Misrule rule,
@@ -162,6 +221,15 @@ void register_broken(ks::Registrar& registrar) {
   add_strategy(registrar, "not-strict-weak", Misrule::kNotStrictWeak, "prefer is <=.");
   add_strategy(registrar, "unknown-class-throws", Misrule::kUnknownThrows,
                "Throws on flaw classes it does not know.");
+  add_option_sources(registrar);
+  add_strategy(registrar, "run-counter", Misrule::kRunCounter,
+               "Reverses its order on every other run.");
+  add_strategy(registrar, "impossible-settings", Misrule::kImpossibleSettings,
+               "Asks for reduce.prune-unreachable=maybe.");
+  add_strategy(registrar, "ignores-deadline", Misrule::kIgnoresDeadline,
+               "begin_run sleeps past its deadline.");
+  add_strategy(registrar, "gives-up-early", Misrule::kGivesUpEarly,
+               "Drops every plan of more than four steps as a dead end.");
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ const Report& broken_report() {
     options.tasks.push_back({blocks / "domain.pddl", blocks / "sussman.pddl"});
     options.max_flaws_per_sample = 4;
     options.detect_budget = std::chrono::milliseconds(100);  // slow-detect sleeps 300 ms
+    options.run_time = std::chrono::milliseconds(250);       // ignores-deadline sleeps 1 s
     return Kit(options).check(IPEM_BROKEN_PLUGIN);
   }();
   return report;
@@ -63,7 +64,74 @@ INSTANTIATE_TEST_SUITE_P(
         Expected{"not-undoable", "undo-restores-plan", "cannot be undone"},
         Expected{"throwing", "no-exceptions", "knowledge source 'throwing'"},
         Expected{"not-strict-weak", "prefer-strict-weak-order", "not irreflexive"},
-        Expected{"unknown-class-throws", "unknown-flaw-classes", "conformance-unknown-class"}));
+        Expected{"unknown-class-throws", "unknown-flaw-classes", "conformance-unknown-class"},
+        Expected{"option-keeps-flaw", "fixes-remove-flaw", "with cost=0, on '"},
+        Expected{"impossible-settings", "plans-tasks",
+                 "knowledge_source_settings cannot be applied to the built-in sources: "
+                 "knowledge source 'reduce'"},
+        Expected{"ignores-deadline", "plans-tasks",
+                 "over its budget of 250 ms: a call ignores the deadline begin_run gives"},
+        Expected{"run-counter", "run-deterministic",
+                 "a second run with 1 thread decided otherwise than the first"}));
+
+TEST(BrokenPlugin, FactoryRefusingALegalValueFailsOptionsAccepted) {
+  const ComponentReport* component = broken_report().find("option-refused");
+  ASSERT_NE(component, nullptr);
+  const CheckResult* check = component->find("options-accepted");
+  ASSERT_NE(check, nullptr);
+  EXPECT_FALSE(check->passed);
+  ASSERT_EQ(check->failures.size(), 1u);
+  EXPECT_NE(check->failures.front().find("the factory fails with strict=true, a legal value: "),
+            std::string::npos)
+      << check->failures.front();
+  EXPECT_NE(check->failures.front().find("strict mode is not implemented"), std::string::npos)
+      << check->failures.front();
+  EXPECT_NE(check->detail.find("1 other setting, one option at a time, 1 refused"),
+            std::string::npos)
+      << check->detail;
+  // With its defaults it is conformant.
+  for (const CheckResult& other : component->checks)
+    if (other.name != "options-accepted") {
+      EXPECT_TRUE(other.passed) << other.name;
+    }
+}
+
+// Only the setting that misbehaves fails, and the report says how many
+// settings were tried.
+TEST(BrokenPlugin, OptionVariantFailuresNameTheSetting) {
+  const ComponentReport* component = broken_report().find("option-keeps-flaw");
+  ASSERT_NE(component, nullptr);
+  const CheckResult* removes = component->find("fixes-remove-flaw");
+  ASSERT_NE(removes, nullptr);
+  for (const std::string& failure : removes->failures)
+    EXPECT_EQ(failure.rfind("with cost=0, ", 0), 0u) << failure;
+  EXPECT_NE(removes->detail.find("with 2 other option settings"), std::string::npos)
+      << removes->detail;
+  const CheckResult* accepted = component->find("options-accepted");
+  ASSERT_NE(accepted, nullptr);
+  EXPECT_TRUE(accepted->passed);
+  EXPECT_NE(accepted->detail.find("cost=0, cost=10"), std::string::npos) << accepted->detail;
+  for (const char* name :
+       {"metadata", "detect-const", "detect-deterministic", "detect-threads", "flaws-have-fixes",
+        "fixes-keep-well-formed", "undo-restores-plan", "no-exceptions"})
+    EXPECT_TRUE(component->find(name)->passed) << name;
+}
+
+// A strategy nondeterministic only across runs passes the checks of single
+// calls, and plans: its plans are valid.
+TEST(BrokenPlugin, RunCounterFailsOnlyAcrossRuns) {
+  const ComponentReport* component = broken_report().find("run-counter");
+  ASSERT_NE(component, nullptr);
+  for (const char* name :
+       {"metadata", "prefer-strict-weak-order", "deterministic", "no-exceptions", "plans-tasks"})
+    EXPECT_TRUE(component->find(name)->passed) << name;
+  EXPECT_NE(component->find("plans-tasks")->detail.find("blocks/sussman.pddl solved"),
+            std::string::npos)
+      << component->find("plans-tasks")->detail;
+  const CheckResult* same = component->find("run-deterministic");
+  ASSERT_NE(same, nullptr);
+  EXPECT_NE(same->failures.front().find("decision "), std::string::npos) << same->failures.front();
+}
 
 TEST(BrokenPlugin, ThrowingNamesEachCall) {
   const CheckResult* check = broken_report().find("throwing")->find("no-exceptions");
@@ -85,6 +153,35 @@ TEST(BrokenPlugin, SlowDetectIsOverBudget) {
 }
 
 // A component that breaks one check passes the others it does not touch.
+// A strategy that calls a solvable task unsolvable (its estimate prunes
+// every plan long enough to be a solution) fails plans-tasks, which checks
+// a "no plan" against best-first.
+TEST(BrokenPlugin, NoPlanForASolvableTaskFailsPlansTasks) {
+  Options options;
+  options.project_tasks = false;
+  const std::filesystem::path transport =
+      std::filesystem::path(IPEM_SOURCE_DIR) / "examples" / "domains" / "transport";
+  options.tasks.push_back({transport / "domain.hddl", transport / "two-packages.hddl"});
+  options.max_flaws_per_sample = 1;
+  options.detect_budget = std::chrono::milliseconds(100);
+  options.run_time = std::chrono::milliseconds(250);
+  const Report report = Kit(options).check(IPEM_BROKEN_PLUGIN);
+  const ComponentReport* component = report.find("gives-up-early");
+  ASSERT_NE(component, nullptr);
+  const CheckResult* check = component->find("plans-tasks");
+  ASSERT_NE(check, nullptr);
+  EXPECT_FALSE(check->passed);
+  ASSERT_FALSE(check->failures.empty());
+  EXPECT_NE(check->failures.front().find("on 'transport/two-packages.hddl': the run ends with "
+                                         "'the search space is exhausted"),
+            std::string::npos)
+      << check->failures.front();
+  EXPECT_NE(check->failures.front().find("but best-first solves it"), std::string::npos)
+      << check->failures.front();
+  // The well-behaved strategies of the same plugin are not blamed for it.
+  EXPECT_TRUE(report.find("not-strict-weak")->find("plans-tasks")->passed);
+}
+
 TEST(BrokenPlugin, OtherChecksStillPass) {
   const ComponentReport* no_fix = broken_report().find("no-fix");
   ASSERT_NE(no_fix, nullptr);

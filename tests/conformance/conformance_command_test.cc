@@ -39,12 +39,30 @@ TEST(ConformanceCommand, UserDomainAndStrategy) {
 }
 
 TEST(ConformanceCommand, FailingCheckExitsOne) {
-  const auto run = run_ipem({"conformance", "--detect-budget", "100", "--no-project-domains",
-                             "--domain", example("blocks/domain.pddl"), "--problem",
-                             example("blocks/sussman.pddl"), IPEM_BROKEN_PLUGIN});
+  const auto run =
+      run_ipem({"conformance", "--detect-budget", "100", "--run-time", "100", "--run-cycles", "500",
+                "--no-project-domains", "--domain", example("blocks/domain.pddl"), "--problem",
+                example("blocks/sussman.pddl"), IPEM_BROKEN_PLUGIN});
   EXPECT_EQ(run.exit_code, 1) << run.out << run.err;
   EXPECT_NE(run.out.find("FAIL  detect-const"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("result: FAIL"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("FAIL  run-deterministic"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("within 500 cycles or 100 ms each"), std::string::npos) << run.out;
+}
+
+TEST(ConformanceCommand, BadRunBudgetExitsTwo) {
+  for (const char* option : {"--run-cycles", "--run-time"})
+    for (const char* value : {"0", "-5", "ten", "3x"}) {
+      const auto run = run_ipem({"conformance", option, value, builtin("reduce")});
+      EXPECT_EQ(run.exit_code, 2) << option << " " << value;
+      EXPECT_NE(
+          run.err.find(std::string(option) + " wants a positive integer, not '" + value + "'"),
+          std::string::npos)
+          << run.err;
+    }
+  const auto run = run_ipem({"conformance", builtin("reduce"), "--run-time"});
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("--run-time needs a value"), std::string::npos) << run.err;
 }
 
 TEST(ConformanceCommand, BadInputExitsTwo) {

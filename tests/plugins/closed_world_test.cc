@@ -179,8 +179,9 @@ TEST(ClosedWorldDinner, NothingIsReservedUntilTheWorldSaysSo) {
     ASSERT_EQ(summarize(fixes, 4), (FixSummary{{kPrior, 0, bb::kClosedWorldEffect, kNoChoice, 0}}));
     ASSERT_TRUE(reduce->apply(plan, flaw(consumer, 0), fixes[0]));
   }
-  // Only the goal dined-with(sandy) is left.
-  EXPECT_EQ(detect_all(*reduce, plan), std::vector<ks::Flaw>{flaw(bb::kEndStep, 0)});
+  // Only the goal dined-with(sandy) is left, and it is not a flaw yet: the
+  // task network's compound step before END may come to produce it.
+  EXPECT_EQ(detect_all(*reduce, plan), std::vector<ks::Flaw>{});
   EXPECT_TRUE(bb::check_well_formed(plan).empty());
   EXPECT_TRUE(plan.unsupported_ranges().empty());
 

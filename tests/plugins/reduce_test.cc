@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
 #include "blackboard/well_formed.h"
 #include "tests/plugins/plugin_test_support.h"
 
@@ -231,6 +235,36 @@ TEST(ReduceHierarchical, NewStepsOnlyWhenAskedFor) {
                         {kNew, action(task, "drive"), 1}}));
   ks::Fix stray{kNew, {action(task, "drive"), 1}, true, 2};
   EXPECT_FALSE(make_reduce()->apply(plan, at_truck, stray));
+}
+
+// Without new steps an expansion is the only source of producers: while a
+// compound step that may produce a precondition may still come before its
+// consumer, the precondition is not a flaw yet (its fixes would not be all
+// it will ever have); once no such compound can, it is.
+TEST(ReduceHierarchical, APreconditionACompoundMayStillProduceIsNotAFlawYet) {
+  const bb::PlanningTask task =
+      read_example("transport/domain.hddl", "transport/two-packages.hddl");
+  bb::Plan plan(task);
+  ASSERT_FALSE(plan.network_steps().empty());
+  const bb::StepId drive = *plan.add_primitive_step(action(task, "drive"));
+  const auto reported = [&](const ks::KnowledgeSource& reduce, std::uint32_t precondition) {
+    const std::vector<ks::Flaw> flaws = detect_all(reduce, plan);
+    return std::find(flaws.begin(), flaws.end(), flaw(drive, precondition)) != flaws.end();
+  };
+  const auto reduce = make_reduce();
+  // at(?t, ?from): the deliveries and get-to decompose into drives, which
+  // produce it; road(?from, ?to) nothing produces.
+  EXPECT_FALSE(reported(*reduce, 0));
+  EXPECT_TRUE(reported(*reduce, 1));
+  EXPECT_TRUE(reported(*make_reduce({"new-in-htn=true"}), 0));
+  // Before every compound step, no expansion can supply it any more.
+  for (const bb::StepId compound : plan.live_steps()) {
+    if (plan.kind(compound) == bb::StepKind::kCompound) {
+      ASSERT_TRUE(plan.add_order(drive, compound));
+    }
+  }
+  EXPECT_TRUE(reported(*reduce, 0));
+  EXPECT_TRUE(reported(*reduce, 1));
 }
 
 }  // namespace

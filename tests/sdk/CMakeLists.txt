@@ -12,7 +12,8 @@ set(sdk_args
   -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
   -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
   -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
-  -DBOOST_DIR=${Boost_DIR})
+  -DBOOST_DIR=${Boost_DIR}
+  -DCTEST_COMMAND=${CMAKE_CTEST_COMMAND})
 add_test(NAME sdk.install_and_build_templates
   COMMAND ${CMAKE_COMMAND} ${sdk_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.cmake)
 set_tests_properties(sdk.install_and_build_templates PROPERTIES

@@ -2,16 +2,21 @@
 #  1. install IPEM_BINARY_DIR to WORK_DIR/prefix and check the SDK's files;
 #  2. ipem_add_plugin refuses a bad name in an out-of-tree project;
 #  3. configure and build both templates (the installed copies, under
-#     share/ipem/examples/templates) with the same compiler, generator and
-#     build type; warnings are errors;
-#  4. load the knowledge source from its build folder with --plugins, before
+#     share/ipem/examples/templates) with their tests, with the same
+#     compiler, generator and build type; warnings are errors;
+#  4. `ctest` in each template's build folder passes: its unit tests and
+#     the conformance kit's checks on its module, through the installed
+#     ipem::conformance_gtest; and the installed kit reads the project's
+#     tasks from this prefix, which is not the one the build was configured
+#     with (a probe linking ipem::conformance prints where);
+#  5. load the knowledge source from its build folder with --plugins, before
 #     anything is installed;
-#  5. install both templates into the prefix; `ipem plugins` lists them and
+#  6. install both templates into the prefix; `ipem plugins` lists them and
 #     `ipem plan` plans with the template strategy and the template knowledge
 #     source (also with its option that makes it find flaws);
-#  6. the installed `ipem conformance` passes both templates and every
+#  7. the installed `ipem conformance` passes both templates and every
 #     plugin in the prefix;
-#  7. the worked example of docs/writing-a-plugin.md (bind-variable), built
+#  8. the worked example of docs/writing-a-plugin.md (bind-variable), built
 #     out of tree, makes `ipem run` execute a step it could not, and passes
 #     the kit.
 foreach(var IPEM_BINARY_DIR IPEM_SOURCE_DIR WORK_DIR GENERATOR CXX_COMPILER)
@@ -59,8 +64,10 @@ function(run name)
 endfunction()
 
 set(config_args "")
+set(ctest_args "")
 if(BUILD_TYPE)
   set(config_args --config "${BUILD_TYPE}")
+  set(ctest_args --build-config "${BUILD_TYPE}")
 endif()
 
 # 1. The SDK.
@@ -69,14 +76,23 @@ run(install_sdk COMMAND ${CMAKE_COMMAND} --install "${IPEM_BINARY_DIR}" --prefix
 file(GLOB_RECURSE config_files "${prefix}/*/ipemConfig.cmake")
 file(GLOB_RECURSE builtin_plugins "${prefix}/lib/ipem/plugins/*.so")
 foreach(file bin/ipem bin/ipem-sim-world include/ipem/knowledge_sources/plugin_api.h
-             include/ipem/blackboard/plan.h share/ipem/examples/scenarios/figure1.scenario
-             share/ipem/examples/templates/knowledge-source/CMakeLists.txt)
+             include/ipem/blackboard/plan.h include/ipem/blackboard/pddl/reader.h
+             include/ipem/conformance/conformance.h include/ipem/conformance/gtest.h
+             include/ipem/knowledge_sources/registry.h
+             share/ipem/examples/scenarios/figure1.scenario
+             share/ipem/examples/domains/blocks/sussman.pddl
+             share/ipem/examples/templates/knowledge-source/CMakeLists.txt
+             share/ipem/examples/templates/knowledge-source/tests/CMakeLists.txt)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "the install has no ${file}")
   endif()
 endforeach()
 if(NOT config_files OR NOT builtin_plugins)
   message(FATAL_ERROR "the install has no ipemConfig.cmake or no plugin in lib/ipem/plugins")
+endif()
+file(GLOB_RECURSE conformance_libs "${prefix}/*/libipem_conformance_gtest.a")
+if(NOT conformance_libs)
+  message(FATAL_ERROR "the install has no libipem_conformance_gtest.a")
 endif()
 
 set(project_args -G "${GENERATOR}" "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}"
@@ -103,16 +119,64 @@ run(bad_plugin_name EXPECT_FAILURE MATCH "'not-an-identifier' is not a C identif
   COMMAND ${CMAKE_COMMAND} -S "${WORK_DIR}/bad-name" -B "${WORK_DIR}/bad-name/build"
   ${project_args})
 
-# 3. Both templates, out of tree.
+# 3. Both templates, out of tree, with their tests.
 foreach(template knowledge-source strategy)
   set(build "${WORK_DIR}/${template}-build")
-  run(configure_${template} MATCH "plugin API version [0-9]+"
+  run(configure_${template} MATCH "plugin API version [0-9]+" NO_MATCH "no tests"
     COMMAND ${CMAKE_COMMAND} -S "${templates}/${template}" -B "${build}" ${project_args})
   run(build_${template} COMMAND ${CMAKE_COMMAND} --build "${build}" --parallel 2 ${config_args})
 endforeach()
 set(ks_build_dir "${WORK_DIR}/knowledge-source-build/lib/ipem/plugins")
 
-# 4. Loaded from a build folder that is not installed.
+# 4. The templates' own tests, run as their authors would. Verbose, so that
+# the output shows the kit's tests (one per check) did run and pass
+# ("[       OK ] NAME"; no brackets here, which would join list items).
+if(NOT CTEST_COMMAND)
+  get_filename_component(cmake_bin "${CMAKE_COMMAND}" DIRECTORY)
+  set(CTEST_COMMAND "${cmake_bin}/ctest")
+endif()
+run(ctest_knowledge_source MATCH "twin_steps\\.unit .*Passed" "twin_steps\\.conformance .*Passed"
+  "OK . TwinSteps\\.OrdersTwoUnorderedTwinStepsOneWayOrTheOther"
+  "OK . Conformance_ipem_template_twin_steps\\.twin_steps_fixes_remove_flaw"
+  "100% tests passed"
+  COMMAND "${CTEST_COMMAND}" --test-dir "${WORK_DIR}/knowledge-source-build" --verbose
+  ${ctest_args})
+run(ctest_strategy MATCH "fewest_fixes_first\\.unit .*Passed"
+  "fewest_fixes_first\\.conformance .*Passed"
+  "OK . FewestFixesFirst\\.PrefersTheTaskWithFewerFixes"
+  "OK . Conformance_ipem_template_fewest_fixes_first\\.fewest_fixes_first_prefer_strict_weak_order"
+  "100% tests passed"
+  COMMAND "${CTEST_COMMAND}" --test-dir "${WORK_DIR}/strategy-build" --verbose ${ctest_args})
+
+# The kit follows its prefix: the build was configured for another one (by
+# default /usr/local), and the source tree's domains exist too, so only the
+# path printed tells. The probe asks for the component by name, as a project
+# that needs the kit but not GoogleTest would.
+file(WRITE "${WORK_DIR}/probe/CMakeLists.txt" [=[
+cmake_minimum_required(VERSION 3.25)
+project(probe LANGUAGES CXX)
+find_package(ipem REQUIRED COMPONENTS conformance)
+add_executable(probe probe.cc)
+target_link_libraries(probe PRIVATE ipem::conformance)
+]=])
+file(WRITE "${WORK_DIR}/probe/probe.cc" [=[
+#include <iostream>
+
+#include "conformance/conformance.h"
+
+int main() {
+  for (const ipem::conformance::TaskFiles& task : ipem::conformance::project_tasks())
+    std::cout << task.problem.string() << '\n';
+}
+]=])
+run(configure_probe COMMAND ${CMAKE_COMMAND} -S "${WORK_DIR}/probe" -B "${WORK_DIR}/probe/build"
+  ${project_args})
+run(build_probe COMMAND ${CMAKE_COMMAND} --build "${WORK_DIR}/probe/build" ${config_args})
+file(GLOB_RECURSE probe_exe "${WORK_DIR}/probe/build/probe" "${WORK_DIR}/probe/build/*/probe")
+run(kit_reads_prefix_domains MATCH "^${prefix}/share/ipem/examples/domains/blocks/sussman.pddl\n"
+  NO_MATCH "${IPEM_SOURCE_DIR}/examples" COMMAND ${probe_exe})
+
+# 5. Loaded from a build folder that is not installed.
 run(not_yet_installed NO_MATCH "twin-steps" COMMAND "${ipem}" plugins)
 run(plugins_from_build_dir MATCH "twin-steps" "unordered-twin-steps" "match"
   COMMAND "${ipem}" plugins --plugins "${ks_build_dir}")
@@ -120,7 +184,7 @@ run(plan_with_build_dir_plugin MATCH "\\(move "
   COMMAND "${ipem}" plan "${blocks}/domain.pddl" "${blocks}/sussman.pddl"
   --plugins "${ks_build_dir}/twin_steps.so")
 
-# 5. Installed next to the built-in plugins.
+# 6. Installed next to the built-in plugins.
 foreach(template knowledge-source strategy)
   run(install_${template}
     COMMAND ${CMAKE_COMMAND} --install "${WORK_DIR}/${template}-build" ${config_args})
@@ -144,7 +208,7 @@ run(plan_template_ks_finding_flaws MATCH "\\(move "
   --strategy fewest-fixes-first --ks-option twin-steps.match=same-action
   --strategy-option initial-step-bound=2)
 
-# 6. The installed `ipem conformance` passes both installed templates (and
+# 7. The installed `ipem conformance` passes both installed templates (and
 # so does every built-in plugin; tests/conformance checks those too).
 run(conformance_templates MATCH "knowledge source 'twin-steps'" "strategy 'fewest-fixes-first'"
   "result: PASS"
@@ -153,7 +217,7 @@ run(conformance_templates MATCH "knowledge source 'twin-steps'" "strategy 'fewes
 run(conformance_builtins MATCH "result: PASS" NO_MATCH "FAIL"
   COMMAND "${ipem}" conformance --plugins "${prefix}/lib/ipem/plugins")
 
-# 7. The worked example of docs/writing-a-plugin.md, built out of tree from
+# 8. The worked example of docs/writing-a-plugin.md, built out of tree from
 # its installed copy: `ipem run` cannot execute the paint step without it,
 # paints the box with it, and the kit passes it on its own domain.
 set(bind_source "${prefix}/share/ipem/examples/plugins/bind-variable")

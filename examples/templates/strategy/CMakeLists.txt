@@ -16,3 +16,18 @@ ipem_add_plugin(fewest_fixes_first SOURCES fewest_fixes_first_plugin.cc fewest_f
 foreach(target ipem_plugin_fewest_fixes_first ipem_plugin_fewest_fixes_first_static)
   target_compile_options(${target} PRIVATE -Wall -Wextra)
 endforeach()
+
+# The plugin's tests (tests/): unit tests of the static library and the
+# conformance kit's checks on the module; `ctest --test-dir build` runs them.
+# include(CTest) gives the option BUILD_TESTING (ON by default). They need
+# GoogleTest and an ipem built with it, whose package then has
+# ipem::conformance_gtest (and ipem::pddl, the reader the unit tests use).
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest)
+  if(GTest_FOUND AND TARGET ipem::conformance_gtest)
+    add_subdirectory(tests)
+  else()
+    message(STATUS "fewest-fixes-first: no tests, they need GoogleTest and ipem::conformance_gtest")
+  endif()
+endif()
