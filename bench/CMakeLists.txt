@@ -10,8 +10,5 @@ target_link_libraries(blackboard_bench PRIVATE ipem_blackboard benchmark::benchm
 add_executable(repair_latency repair_latency.cc blocks_problems.cc)
 target_link_libraries(repair_latency PRIVATE
   ipem_executive ipem_scheduler ipem_pddl ipem_plugins_common
-  ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
-  ipem_plugin_excise_range_static ipem_plugin_execute_static ipem_plugin_excise_timed_out_static
-  ipem_plugin_extend_range_static ipem_plugin_excise_redundant_static
-  ipem_plugin_ipem_strategy_static ipem_plugin_best_first_static)
+  ipem_builtin_plugins)
 target_compile_definitions(repair_latency PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

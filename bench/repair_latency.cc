@@ -40,21 +40,11 @@
 #include "blackboard/plan.h"
 #include "knowledge_sources/guard.h"
 #include "knowledge_sources/registry.h"
+#include "plugins/builtin/builtin_plugins.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "scheduler/scheduler.h"
-
-IPEM_DECLARE_STATIC_PLUGIN(reduce);
-IPEM_DECLARE_STATIC_PLUGIN(linearize);
-IPEM_DECLARE_STATIC_PLUGIN(expand);
-IPEM_DECLARE_STATIC_PLUGIN(excise_range);
-IPEM_DECLARE_STATIC_PLUGIN(execute);
-IPEM_DECLARE_STATIC_PLUGIN(excise_timed_out);
-IPEM_DECLARE_STATIC_PLUGIN(extend_range);
-IPEM_DECLARE_STATIC_PLUGIN(excise_redundant);
-IPEM_DECLARE_STATIC_PLUGIN(ipem_strategy);
-IPEM_DECLARE_STATIC_PLUGIN(best_first);
 
 namespace {
 
@@ -161,18 +151,7 @@ std::string read_text_file(const std::filesystem::path& path) {
 
 class Planners {
  public:
-  Planners() {
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(reduce)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(linearize)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(expand)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(excise_range)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(execute)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(excise_timed_out)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(extend_range)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(excise_redundant)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(ipem_strategy)());
-    registry_.register_static(IPEM_STATIC_PLUGIN_INFO(best_first)());
-  }
+  Planners() { ipem::plugins::register_builtin_plugins(registry_); }
 
   // A scheduler over `plan` with a fresh strategy and fresh instances of
   // every knowledge source, each given the settings the strategy requires

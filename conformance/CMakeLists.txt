@@ -13,10 +13,7 @@ target_link_libraries(ipem_conformance
   PUBLIC ipem_knowledge_sources ipem_blackboard
   PRIVATE ipem_options ipem_scheduler ipem_pddl ipem_plugins_common
     ipem_solution  # the strategy checks extract and validate solutions
-    ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
-    ipem_plugin_excise_range_static ipem_plugin_execute_static
-    ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
-    ipem_plugin_excise_redundant_static ipem_plugin_best_first_static)
+    ipem_builtin_plugins)
 # Installed (cmake/IpemInstall.cmake), the library and everything above is
 # exported as ipem::conformance, with include/ipem instead of the tree.
 target_include_directories(ipem_conformance PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

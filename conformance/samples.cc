@@ -8,19 +8,10 @@
 
 #include "blackboard/pddl/reader.h"
 #include "conformance/conformance.h"  // set_project_domains_dir
+#include "plugins/builtin/builtin_plugins.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/scheduler.h"
-
-IPEM_DECLARE_STATIC_PLUGIN(reduce);
-IPEM_DECLARE_STATIC_PLUGIN(linearize);
-IPEM_DECLARE_STATIC_PLUGIN(expand);
-IPEM_DECLARE_STATIC_PLUGIN(excise_range);
-IPEM_DECLARE_STATIC_PLUGIN(execute);
-IPEM_DECLARE_STATIC_PLUGIN(excise_timed_out);
-IPEM_DECLARE_STATIC_PLUGIN(extend_range);
-IPEM_DECLARE_STATIC_PLUGIN(excise_redundant);
-IPEM_DECLARE_STATIC_PLUGIN(best_first);
 
 namespace ipem::conformance {
 namespace {
@@ -125,13 +116,7 @@ std::vector<TaskFiles> project_tasks() {
 
 SampleSet::SampleSet(const std::vector<TaskFiles>& tasks, const GenerateOptions& options)
     : registry_(std::make_unique<ks::Registry>()) {
-  for (const ks::PluginInfo& info :
-       {IPEM_STATIC_PLUGIN_INFO(reduce)(), IPEM_STATIC_PLUGIN_INFO(linearize)(),
-        IPEM_STATIC_PLUGIN_INFO(expand)(), IPEM_STATIC_PLUGIN_INFO(excise_range)(),
-        IPEM_STATIC_PLUGIN_INFO(execute)(), IPEM_STATIC_PLUGIN_INFO(excise_timed_out)(),
-        IPEM_STATIC_PLUGIN_INFO(extend_range)(), IPEM_STATIC_PLUGIN_INFO(excise_redundant)(),
-        IPEM_STATIC_PLUGIN_INFO(best_first)()})
-    registry_->register_static(info);
+  plugins::register_builtin_plugins(*registry_);
   // With their defaults, as the plugins under test are checked: the
   // classes a sample is said to hold are those these find.
   sources_ = ks::make_guarded_knowledge_sources(*registry_);
@@ -215,7 +200,8 @@ void SampleSet::generate(std::size_t task_index, const GenerateOptions& options)
   scheduler_options.threads = 1;
   scheduler_options.pause_at_commitments = true;
   scheduler_options.wait_when_only_held = true;
-  const ks::StrategyEntry& strategy_entry = registry_->strategies()[0];
+  const ks::StrategyEntry& strategy_entry =
+      registry_->strategies()[*registry_->find_strategy("best-first")];
   sch::Scheduler scheduler(
       plan, std::move(recording),
       {strategy, strategy_entry.info.name, registry_->plugin_of(strategy_entry).name},

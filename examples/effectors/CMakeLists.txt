@@ -3,9 +3,6 @@
 add_executable(ipem-example-toy-arm toy_arm.cc)
 target_link_libraries(ipem-example-toy-arm PRIVATE
   ipem_options ipem_executive ipem_scheduler ipem_pddl ipem_plugins_common
-  ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
-  ipem_plugin_excise_range_static ipem_plugin_execute_static ipem_plugin_excise_timed_out_static
-  ipem_plugin_extend_range_static ipem_plugin_excise_redundant_static
-  ipem_plugin_best_first_static)
+  ipem_builtin_plugins)
 target_compile_definitions(ipem-example-toy-arm PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(ipem-example-toy-arm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -32,19 +32,10 @@
 #include "blackboard/pddl/reader.h"
 #include "knowledge_sources/guard.h"
 #include "knowledge_sources/registry.h"
+#include "plugins/builtin/builtin_plugins.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "sim/effector.h"
-
-IPEM_DECLARE_STATIC_PLUGIN(reduce);
-IPEM_DECLARE_STATIC_PLUGIN(linearize);
-IPEM_DECLARE_STATIC_PLUGIN(expand);
-IPEM_DECLARE_STATIC_PLUGIN(excise_range);
-IPEM_DECLARE_STATIC_PLUGIN(execute);
-IPEM_DECLARE_STATIC_PLUGIN(excise_timed_out);
-IPEM_DECLARE_STATIC_PLUGIN(extend_range);
-IPEM_DECLARE_STATIC_PLUGIN(excise_redundant);
-IPEM_DECLARE_STATIC_PLUGIN(best_first);
 
 namespace {
 
@@ -251,13 +242,7 @@ int main(int argc, char** argv) {
     // The planner: the built-in knowledge sources and the default strategy,
     // linked statically (the `ipem` command loads the same as plugins).
     ks::Registry registry;
-    for (const auto& info :
-         {IPEM_STATIC_PLUGIN_INFO(reduce)(), IPEM_STATIC_PLUGIN_INFO(linearize)(),
-          IPEM_STATIC_PLUGIN_INFO(expand)(), IPEM_STATIC_PLUGIN_INFO(excise_range)(),
-          IPEM_STATIC_PLUGIN_INFO(execute)(), IPEM_STATIC_PLUGIN_INFO(excise_timed_out)(),
-          IPEM_STATIC_PLUGIN_INFO(extend_range)(), IPEM_STATIC_PLUGIN_INFO(excise_redundant)(),
-          IPEM_STATIC_PLUGIN_INFO(best_first)()})
-      registry.register_static(info);
+    ipem::plugins::register_builtin_plugins(registry);
     const std::uint32_t strategy_index = *registry.find_strategy("best-first");
     const std::shared_ptr<ks::Strategy> strategy = registry.create_strategy(strategy_index, {});
     // Each knowledge source gets the settings the strategy asks for.

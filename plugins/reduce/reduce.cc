@@ -81,7 +81,12 @@ class Reduce final : public KnowledgeSource {
     // precondition will ever have: committing to one, or calling none a
     // dead end, would lose plans under any strategy. Such a precondition is
     // not a flaw yet; it becomes one once those compounds are expanded.
-    const bool fixes_may_grow = !new_allowed(plan);
+    // (The check scans the steps per precondition: done only while some
+    // compound step is live, not once every task is expanded.)
+    bool fixes_may_grow = false;
+    if (!new_allowed(plan))
+      for (bb::StepId s = 0; s < plan.step_count() && !fixes_may_grow; ++s)
+        fixes_may_grow = plan.alive(s) && plan.kind(s) == bb::StepKind::kCompound;
     std::vector<bool> covered;
     for (bb::StepId step = steps.first; step < last; ++step) {
       if (!is_consumer(plan, step)) continue;

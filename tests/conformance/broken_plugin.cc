@@ -121,7 +121,8 @@ void add_option_sources(ks::Registrar& registrar) {
   ks::KnowledgeSourceInfo refused = info_of("option-refused", "Its factory refuses strict=true.");
   refused.options = {ks::bool_option("strict", false, "Refused by the factory when set.")};
   registrar.add_knowledge_source(refused, [refused](const ks::OptionValues& options) {
-    if (options.get_bool("strict")) throw std::invalid_argument("strict mode is not implemented");
+    if (options.get_bool("strict"))
+      throw std::invalid_argument("refuses strict=true, a value it declares legal");
     return std::make_unique<Broken>(refused, Fault::kNone);
   });
   ks::KnowledgeSourceInfo cost =

@@ -84,7 +84,8 @@ TEST(BrokenPlugin, FactoryRefusingALegalValueFailsOptionsAccepted) {
   EXPECT_NE(check->failures.front().find("the factory fails with strict=true, a legal value: "),
             std::string::npos)
       << check->failures.front();
-  EXPECT_NE(check->failures.front().find("strict mode is not implemented"), std::string::npos)
+  EXPECT_NE(check->failures.front().find("refuses strict=true, a value it declares legal"),
+            std::string::npos)
       << check->failures.front();
   EXPECT_NE(check->detail.find("1 other setting, one option at a time, 1 refused"),
             std::string::npos)

@@ -9,7 +9,7 @@ target_compile_definitions(scheduler_tests PRIVATE
 
 ipem_add_test(executive_tests
   SOURCES executive_test.cc commitment_test.cc
-  LIBS ipem_executive ipem_scenario ipem_plugin_reduce_static ipem_plugin_linearize_static
+  LIBS ipem_executive ipem_scenario ipem_builtin_plugins ipem_plugin_reduce_static ipem_plugin_linearize_static
        ipem_plugin_expand_static ipem_plugin_excise_range_static ipem_plugin_execute_static
        ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
        ipem_plugin_excise_redundant_static ipem_plugin_ipem_strategy_static
@@ -20,7 +20,7 @@ target_include_directories(executive_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 # after every cycle and determinism. Fewer seeds under sanitizers.
 ipem_add_test(executive_property_tests
   SOURCES executive_property_test.cc
-  LIBS ipem_executive ipem_scheduler ipem_scenario ipem_sim ipem_pddl
+  LIBS ipem_executive ipem_scheduler ipem_scenario ipem_sim ipem_pddl ipem_builtin_plugins
        ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
        ipem_plugin_excise_range_static ipem_plugin_extend_range_static
        ipem_plugin_excise_timed_out_static ipem_plugin_excise_redundant_static

@@ -36,21 +36,11 @@
 #include "blackboard/pddl/reader.h"
 #include "blackboard/well_formed.h"
 #include "knowledge_sources/registry.h"
+#include "plugins/builtin/builtin_plugins.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
-
-IPEM_DECLARE_STATIC_PLUGIN(reduce);
-IPEM_DECLARE_STATIC_PLUGIN(linearize);
-IPEM_DECLARE_STATIC_PLUGIN(expand);
-IPEM_DECLARE_STATIC_PLUGIN(excise_range);
-IPEM_DECLARE_STATIC_PLUGIN(extend_range);
-IPEM_DECLARE_STATIC_PLUGIN(excise_timed_out);
-IPEM_DECLARE_STATIC_PLUGIN(excise_redundant);
-IPEM_DECLARE_STATIC_PLUGIN(execute);
-IPEM_DECLARE_STATIC_PLUGIN(ipem_strategy);
-IPEM_DECLARE_STATIC_PLUGIN(best_first);
 
 namespace ipem::scheduler {
 namespace {
@@ -316,16 +306,7 @@ RunRecord run_and_check(const RandomRun& run, const std::string& strategy_name) 
   plugins::common::prepare_hierarchical_task(task);
 
   ks::Registry registry;
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(reduce)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(linearize)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(expand)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_range)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(extend_range)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_timed_out)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_redundant)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(execute)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(ipem_strategy)());
-  registry.register_static(IPEM_STATIC_PLUGIN_INFO(best_first)());
+  plugins::register_builtin_plugins(registry);
   const std::optional<std::uint32_t> strategy_index = registry.find_strategy(strategy_name);
   if (!strategy_index) throw std::runtime_error("no strategy " + strategy_name);
   const std::shared_ptr<ks::Strategy> strategy = registry.create_strategy(*strategy_index, {});

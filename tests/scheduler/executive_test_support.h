@@ -10,21 +10,11 @@
 
 #include "blackboard/plan.h"
 #include "knowledge_sources/registry.h"
+#include "plugins/builtin/builtin_plugins.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
-
-IPEM_DECLARE_STATIC_PLUGIN(reduce);
-IPEM_DECLARE_STATIC_PLUGIN(linearize);
-IPEM_DECLARE_STATIC_PLUGIN(expand);
-IPEM_DECLARE_STATIC_PLUGIN(excise_range);
-IPEM_DECLARE_STATIC_PLUGIN(execute);
-IPEM_DECLARE_STATIC_PLUGIN(excise_timed_out);
-IPEM_DECLARE_STATIC_PLUGIN(extend_range);
-IPEM_DECLARE_STATIC_PLUGIN(excise_redundant);
-IPEM_DECLARE_STATIC_PLUGIN(ipem_strategy);
-IPEM_DECLARE_STATIC_PLUGIN(best_first);
 
 namespace ipem::scheduler::testing {
 
@@ -46,16 +36,7 @@ struct ExecutiveRun {
                std::vector<std::string> strategy_settings = {}, ExecutiveOptions options = {})
       : scenario(std::move(read)), task(*scenario.task) {
     plugins::common::prepare_hierarchical_task(task);
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(reduce)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(linearize)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(expand)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_range)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(execute)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_timed_out)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(extend_range)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(excise_redundant)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(ipem_strategy)());
-    registry.register_static(IPEM_STATIC_PLUGIN_INFO(best_first)());
+    plugins::register_builtin_plugins(registry);
     std::shared_ptr<const knowledge_sources::Strategy> chosen =
         registry.create_strategy(*registry.find_strategy(strategy), strategy_settings);
     const knowledge_sources::SearchSettings settings = chosen->search_settings();
