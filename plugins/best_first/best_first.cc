@@ -67,7 +67,7 @@ class BestFirst final : public ks::Strategy {
         use_guide_(options.get_string("guide") == "state-space"),
         guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions")),
                       static_cast<std::size_t>(options.get_int("guide-improvement-expansions")),
-                      std::nullopt} {}
+                      std::nullopt, std::nullopt} {}
 
   void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const override {
     guide_limits_.deadline = deadline;

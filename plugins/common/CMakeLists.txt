@@ -7,7 +7,9 @@ add_library(ipem_plugins_common STATIC
   method_preconditions.cc
   grounding.cc
   forward_search.cc
+  ground_search.cc
   ground_task.cc
+  search_space.cc
   htn_search.cc
   per_task_cache.cc
   relaxed_costs.cc

@@ -72,6 +72,11 @@ struct ForwardSearchLimits {
   // Wall-clock time by which to stop (kLimit, or the best plan so far);
   // checked every few hundred expansions.
   std::optional<std::chrono::steady_clock::time_point> deadline;
+  // When set, the improvement passes may also expand at most this many
+  // times what the first search expanded: on a task whose first plan came
+  // cheap but whose states are costly to evaluate (many ground actions),
+  // the passes then cost about what the plan did, not a fixed budget.
+  std::optional<double> improvement_ratio;
 
   // Limits on expansions alone.
   static ForwardSearchLimits at_most(std::size_t expansions, std::size_t improvement = 20000) {

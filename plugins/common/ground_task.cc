@@ -32,7 +32,7 @@ bool ground_task(const bb::PlanningTask& task, std::span<const bb::GroundAtom> s
                  std::span<const GroundGoal> goals, const LiftedGoal* lifted, GroundTask& out,
                  std::vector<std::uint32_t>& start) {
   const bb::Domain& domain = task.domain;
-  const RelaxedExploration exploration = explore_relaxed(task, state);
+  RelaxedExploration exploration = explore_relaxed(task, state);
   const GroundAtomIndex& atoms = exploration.atoms;
   const auto goal_atom = static_cast<std::uint32_t>(atoms.size());
   out.atom_count = atoms.size() + (lifted != nullptr ? 1 : 0);
@@ -119,6 +119,7 @@ bool ground_task(const bb::PlanningTask& task, std::span<const bb::GroundAtom> s
   for (const std::vector<std::uint32_t>& list : consumers) out.consumers.add(list);
   out.goal_facts = out.positive_goals;
   for (std::uint32_t atom : out.negative_goals) out.goal_facts.push_back(out.negation[atom]);
+  out.atoms = std::make_shared<const GroundAtomIndex>(std::move(exploration.atoms));
   return true;
 }
 

@@ -6,12 +6,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "blackboard/plan_types.h"
 #include "blackboard/schema.h"
 #include "plugins/common/forward_search.h"
+#include "plugins/common/grounding.h"
 
 namespace ipem::plugins::common::ground {
 
@@ -57,6 +59,10 @@ struct GroundTask {
   std::vector<std::uint32_t> goal_facts;                      // distinct
 
   std::size_t action_count() const { return schema.size(); }
+
+  // The atoms by their ids (a lifted goal's goal atom, the last id, is not
+  // among them), for mapping the blackboard's atoms onto the task's.
+  std::shared_ptr<const GroundAtomIndex> atoms;
 };
 
 // Grounds every relaxed-reachable instance of the non-synthetic actions
