@@ -44,9 +44,11 @@ Plan::Plan(const PlanningTask& task) : task_(&task), bindings_(task.domain, task
   }
   if (problem().has_htn) build_initial_network();
 
-  // The constructed plan is the base state: nothing before it can be undone.
+  // The constructed plan is the base state: nothing before it can be undone,
+  // and the world's clock starts here.
   events_.clear();
   undo_.clear();
+  world_epoch_ = 0;
 }
 
 void Plan::add_goal_variables(StepRecord& end_step) {

@@ -179,6 +179,15 @@ class Plan {
   // them, or re-added them: a re-added fact gets a new slot). extend-range's
   // serendipitous case extends only to such facts.
   CwdFactId cwd_horizon(RangeId range) const { return ranges_[range].cwd_horizon; }
+  // The world's clock on the blackboard: how many world events the log
+  // holds (a CWD fact added or removed, an Ivar settled, a step timed out),
+  // so undo turns it back. Every range records it when made: a range made
+  // before the world's latest change (range_epoch < world_epoch) rests on
+  // what the planner knew then, and repair may revisit it
+  // (plugins/retract_range).
+  std::uint64_t world_epoch() const { return world_epoch_; }
+  std::uint64_t range_epoch(RangeId range) const { return ranges_[range].epoch; }
+  bool made_before_world_change(RangeId range) const { return ranges_[range].epoch < world_epoch_; }
   // The argument positions at which an atom with arguments `args` and CWD
   // fact `fact` possibly but not necessarily agree, ascending; nullopt when
   // some position can never agree (the atoms necessarily differ). Empty
@@ -274,6 +283,7 @@ class Plan {
     Range range;
     bool alive = true;
     CwdFactId cwd_horizon = 0;  // cwd_.size() when made
+    std::uint64_t epoch = 0;    // world_epoch_ when made
   };
   struct CwdRecord {
     GroundAtom atom;
@@ -320,6 +330,11 @@ class Plan {
   void record(const Event& event, UndoRecord undo);
   void revert(const Event& event, UndoRecord& undo);
   void notify(const Event& event, bool undone);
+  static bool is_world_event(const Event& event) {
+    return event.kind == EventKind::kCwdFactAdded || event.kind == EventKind::kCwdFactRemoved ||
+           event.kind == EventKind::kIvarSettled ||
+           (event.kind == EventKind::kStepStateChanged && event.new_state == StepState::kTimedOut);
+  }
 
   const PlanningTask* task_;
   OrderGraph order_;
@@ -339,6 +354,7 @@ class Plan {
   std::deque<Subscription> subscriptions_;  // deque: stable while dispatching
   SubscriptionId next_subscription_ = 1;
   int dispatch_depth_ = 0;
+  std::uint64_t world_epoch_ = 0;
 };
 
 }  // namespace ipem::blackboard

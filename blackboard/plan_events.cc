@@ -14,6 +14,7 @@ Plan::UndoRecord Plan::begin_record() const {
 }
 
 void Plan::record(const Event& event, UndoRecord undo) {
+  if (is_world_event(event)) ++world_epoch_;
   events_.push_back(event);
   undo_.push_back(std::move(undo));
   notify(event, false);
@@ -27,6 +28,7 @@ void Plan::undo_to(std::size_t mark) {
     events_.pop_back();
     undo_.pop_back();
     revert(event, undo);
+    if (is_world_event(event)) --world_epoch_;
     notify(event, true);
   }
 }

@@ -58,8 +58,10 @@ std::optional<RangeId> Plan::add_range(StepId producer, std::uint32_t effect, St
       codesignate(supplied.args[i], needed.args[i], range_owner(id));
 
   UndoRecord undo = begin_record();
-  ranges_.push_back(
-      {{id, producer, effect, consumer, precondition}, true, static_cast<CwdFactId>(cwd_.size())});
+  ranges_.push_back({{id, producer, effect, consumer, precondition},
+                     true,
+                     static_cast<CwdFactId>(cwd_.size()),
+                     world_epoch_});
   steps_[producer].produced.push_back(id);
   steps_[consumer].consumed.push_back(id);
   if (producer == kBeginStep) cwd_[effect].ranges.push_back(id);
@@ -164,7 +166,8 @@ std::optional<RangeId> Plan::add_closed_world_range(StepId consumer, std::uint32
   UndoRecord undo = begin_record();
   ranges_.push_back({{id, kBeginStep, kClosedWorldEffect, consumer, precondition},
                      true,
-                     static_cast<CwdFactId>(cwd_.size())});
+                     static_cast<CwdFactId>(cwd_.size()),
+                     world_epoch_});
   steps_[kBeginStep].produced.push_back(id);
   steps_[consumer].consumed.push_back(id);
   Event event;

@@ -9,6 +9,8 @@ Strategy::~Strategy() = default;
 
 void Strategy::begin_run(std::optional<std::chrono::steady_clock::time_point> /*deadline*/) const {}
 
+void Strategy::new_root(const blackboard::Plan& /*plan*/, RootChange /*change*/) const {}
+
 bool Strategy::ready(const blackboard::Plan& /*plan*/, const AgendaEntry& /*task*/) const {
   return true;
 }

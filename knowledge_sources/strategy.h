@@ -1,5 +1,5 @@
 #pragma once
-// The strategy interface of plugin API v3: the scheduler's conflict
+// The strategy interface of plugin API v5: the scheduler's conflict
 // resolution (paper section 3.4). A strategy chooses the search regime
 // (depth-first with chronological backtracking, or best-first over partial
 // plans), which task of the agenda to work on next, the order in which to
@@ -91,6 +91,13 @@ struct SearchSettings {
   std::vector<std::string> knowledge_source_settings;
 };
 
+// Why the search goes on from a new root plan (Strategy::new_root).
+enum class RootChange : std::uint8_t {
+  kStart,        // the scheduler was made on this plan
+  kCommitment,   // a fix that cannot be taken back was applied (an execution, say)
+  kWorldChange,  // the world changed the plan under the search (Scheduler::rebase)
+};
+
 // The value of an unpromising plan: best-first drops it without refining it.
 inline constexpr double kDeadEnd = std::numeric_limits<double>::infinity();
 
@@ -106,6 +113,14 @@ class BOOST_SYMBOL_VISIBLE Strategy {
   // between calls, so a strategy that does long work inside one call (a
   // guide search, say) stops it by then. Default: ignores it.
   virtual void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const;
+
+  // Called whenever the search goes on from a new root plan: when the
+  // scheduler is made, after a commitment, and after the world changed the
+  // plan (API v5). Every plan the strategy sees afterwards descends from
+  // `plan`, so a strategy that keeps something derived from the plan (the
+  // default strategy's guide) refreshes it here, from the root rather than
+  // from whichever child it happens to rate first. Default: nothing.
+  virtual void new_root(const blackboard::Plan& plan, RootChange change) const;
 
   // Whether the task may be worked on now. A task that is not ready is held
   // (e.g. a precondition that a compound step may still come to produce

@@ -92,6 +92,7 @@ Scheduler::Scheduler(blackboard::Plan& plan, std::vector<GuardedKnowledgeSource>
   nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, root_mark_, {}});
   open_.push(OpenEntry{0, 0});
   statistics_.open_peak = 1;
+  tell_new_root(knowledge_sources::RootChange::kStart);
 }
 
 RunStatus Scheduler::finish(RunStatus status, std::string message) {
@@ -387,8 +388,8 @@ RunStatus Scheduler::deepen() {
 
 // ---- best-first: the search tree ----
 
-void Scheduler::switch_to(std::uint32_t target) {
-  if (target == current_) return;
+bool Scheduler::switch_to(std::uint32_t target) {
+  if (target == current_) return true;
   // The path from the common ancestor down to the target, found by walking
   // both up to equal depth and then together.
   std::vector<std::uint32_t> down;
@@ -408,6 +409,13 @@ void Scheduler::switch_to(std::uint32_t target) {
     Node& node = nodes_[*it];
     const knowledge_sources::ApplyOutcome outcome =
         sources_[node.source].apply(*plan_, node.flaw, node.fix);
+    if (outcome.status == ApplyStatus::kNotApplicable && world_moved_under_tree_) {
+      // Made before the world moved under the tree: this plan is gone.
+      plan_->undo_to(nodes_[a].mark);
+      current_ = a;
+      ++statistics_.pruned;
+      return false;
+    }
     if (outcome.status != ApplyStatus::kApplied)
       throw std::logic_error("knowledge source '" + sources_[node.source].info().name +
                              "' did not apply a fix again that it applied before: its apply "
@@ -416,6 +424,7 @@ void Scheduler::switch_to(std::uint32_t target) {
     ++statistics_.replayed_fixes;
   }
   current_ = target;
+  return true;
 }
 
 RunStatus Scheduler::best_first_cycle() {
@@ -425,7 +434,7 @@ RunStatus Scheduler::best_first_cycle() {
   const double value = open_.top().value;
   open_.pop();
   try {
-    switch_to(node);
+    if (!switch_to(node)) return status_;
   } catch (const std::logic_error& e) {
     const GuardedKnowledgeSource& source = sources_[nodes_[node].source];
     failure_ = PluginFailure{source.plugin(), source.info().name, "apply", "", e.what()};
@@ -434,6 +443,7 @@ RunStatus Scheduler::best_first_cycle() {
   ++statistics_.plans_expanded;
   const std::unique_ptr<Agenda> agenda = detect();
   if (!agenda) return status_;
+  remember_current_flaws(*agenda);
   if (agenda->empty()) {
     std::string reason;
     if (accept(reason)) return finish(RunStatus::kSolved, "the plan has no flaw left");

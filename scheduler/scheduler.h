@@ -170,11 +170,20 @@ class Scheduler {
   // kStopped if the knowledge source failed, kNoSolution if it refused.
   RunStatus commit();
   // The caller changed the plan itself (the world's changes, posted from
-  // plan mark `changes_from` on): the current plan becomes the root of the
-  // search, which goes on from there (kRunning). Depth-first keeps the
-  // decisions before it, behind a commitment; best-first drops its other
-  // open plans, which were made against the old world.
+  // plan mark `changes_from` on). Depth-first keeps the decisions before
+  // it, behind a barrier it does not backtrack over, and goes on. Best-first:
+  // when the change breaks nothing (the current plan has exactly the flaws
+  // it had before: the world only confirmed a prediction or touched facts
+  // nothing relies on) and consists of world events only (CWD facts, step
+  // states, settled Ivars), the search tree is kept: the change is moved
+  // to the root (undone with the path, posted again there, the path
+  // replayed), so every open plan now sees it, and the status (a pending
+  // commitment, say) is what it was. Otherwise the current plan becomes the
+  // root and the other open plans, made against the old world, are dropped.
+  // Either way the strategy is told (Strategy::new_root).
   void rebase(std::size_t changes_from);
+  // Whether the last rebase kept the search tree.
+  bool last_rebase_kept_tree() const { return last_rebase_kept_tree_; }
   // The decisions that made the current plan from the last commitment or
   // rebase, oldest first (descriptions with describe_decisions).
   std::vector<DecisionRecord> path() const;
@@ -227,6 +236,14 @@ class Scheduler {
     }
   };
 
+  // Tells the strategy the search goes on from the current plan.
+  void tell_new_root(knowledge_sources::RootChange change);
+  // rebase's best-first case that keeps the tree; false (plan unchanged)
+  // when the change does not qualify.
+  bool keep_tree_after(std::size_t changes_from);
+  // The flaws of the current plan, as the last detection on it found them.
+  void remember_current_flaws(const Agenda& agenda);
+
   RunStatus depth_first_cycle();
   RunStatus best_first_cycle();
   RunStatus backtrack();
@@ -248,7 +265,9 @@ class Scheduler {
   bool apply(std::uint32_t source, const knowledge_sources::Flaw& flaw,
              const knowledge_sources::Fix& fix);
   bool accept(std::string& reason);
-  void switch_to(std::uint32_t node);
+  // Moves the plan to `node`; false when a fix on the way no longer
+  // applies because the world moved under the tree (the node is dropped).
+  bool switch_to(std::uint32_t node);
   std::size_t plan_size() const;
   std::uint32_t position_of(const AgendaTask& task) const;
   // Counts a fix applied to make a new plan and tells on_decision.
@@ -289,6 +308,13 @@ class Scheduler {
 
   std::optional<PendingCommitment> pending_;
   bool crossed_commitment_ = false;
+
+  // For rebase: the flaws of node current_ when it was last expanded, and
+  // whether a world change was moved under the tree since it was built.
+  std::vector<knowledge_sources::Flaw> current_flaws_;
+  std::uint32_t current_flaws_node_ = kNoNode;
+  bool world_moved_under_tree_ = false;
+  bool last_rebase_kept_tree_ = false;
 };
 
 }  // namespace ipem::scheduler

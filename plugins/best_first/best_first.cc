@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "plugins/best_first/guide_keeper.h"
 #include "plugins/best_first/plan_guide.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/heuristics.h"
@@ -40,12 +41,16 @@ int class_order(std::string_view flaw_class) {
 // whose order depends on fixes; a redundant step is excised before anything
 // is executed, and an action is executed only when nothing else is left
 // but held tasks, so that the plan it belongs to is complete.
+// A range the world's change put in question (contested-range) is
+// revisited once the planning it may still need is done, so that a range
+// whose consumer is about to be supported afresh is not questioned first.
 int class_tier(std::string_view flaw_class) {
   if (flaw_class == common::kUnsupportedRange || flaw_class == common::kUnextendedRange ||
       flaw_class == common::kTimedOutAction)
     return 0;
-  if (flaw_class == common::kRedundantAction) return 2;
-  if (flaw_class == common::kUnexecutedAction) return 3;
+  if (flaw_class == common::kContestedRange) return 2;
+  if (flaw_class == common::kRedundantAction) return 3;
+  if (flaw_class == common::kUnexecutedAction) return 4;
   return 1;
 }
 
@@ -65,16 +70,20 @@ class BestFirst final : public ks::Strategy {
         hold_below_any_compound_(options.get_string("hold-open-conditions") == "below-compound"),
         earliest_expansion_(options.get_string("expansion-order") == "earliest"),
         use_guide_(options.get_string("guide") == "state-space"),
-        guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions")),
-                      static_cast<std::size_t>(options.get_int("guide-improvement-expansions")),
-                      std::nullopt, std::nullopt} {}
+        guides_(guide_limits(options), adaptation_limits(options)) {}
 
   void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const override {
-    guide_limits_.deadline = deadline;
+    guides_.set_deadline(deadline);
+  }
+
+  void new_root(const bb::Plan& plan, ks::RootChange change) const override {
+    if (use_guide_) guides_.new_root(plan, change);
   }
 
   ks::SearchSettings search_settings() const override {
-    std::vector<std::string> sources{"linearize.codesignation=possible"};
+    // retract-range reads conflicts as linearize does.
+    std::vector<std::string> sources{"linearize.codesignation=possible",
+                                     "retract-range.codesignation=possible"};
     if (serendipity_) sources.push_back("extend-range.serendipitous=true");
     return {ks::SearchRegime::kBestFirst, 0, 0, std::move(sources)};
   }
@@ -82,10 +91,34 @@ class BestFirst final : public ks::Strategy {
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
     const std::string_view flaw_class = task.flaw_class();
     if (common::awaits_sensing(plan, task)) return false;
-    if (flaw_class == common::kUnsupportedPrecondition)
+    if (flaw_class == common::kUnsupportedPrecondition) {
+      // A step an adapted guide drops is to be excised once nothing
+      // needs it: supporting its preconditions would only lead away.
+      if (const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
+          guide != nullptr && guide->adapted() &&
+          guide->drops(common::precondition_consumer(task.flaw())))
+        return false;
       return !common::awaits_expansion(plan, task.flaw(), hold_below_any_compound_);
-    if (flaw_class == common::kUnresolvedConflict && postpone_possible_conflicts_)
-      return !common::conflict_is_possible_only(plan, task.flaw());
+    }
+    if (flaw_class == common::kUnresolvedConflict) {
+      // A conflict on a range made before the world changed that no order
+      // can resolve, or that an adapted guide does not keep, waits for
+      // retract-range to decide whether the range stays (contested-range).
+      // So does a conflict with a step an adapted guide drops: it goes once
+      // nothing needs it, and the conflict with it.
+      const bb::RangeId range = task.flaw().key[2];
+      const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
+      if (guide != nullptr && guide->adapted() && plan.range_alive(range) &&
+          (guide->drops(common::conflict_clobberer(task.flaw())) ||
+           guide->drops(plan.range(range).producer) || guide->drops(plan.range(range).consumer)))
+        return false;
+      if (plan.range_alive(range) && plan.made_before_world_change(range)) {
+        if (task.fix_count() == 0) return false;
+        if (guide != nullptr && !guide->old_range_agrees(plan, range)) return false;
+      }
+      if (postpone_possible_conflicts_)
+        return !common::conflict_is_possible_only(plan, task.flaw());
+    }
     return true;
   }
 
@@ -137,9 +170,18 @@ class BestFirst final : public ks::Strategy {
     // A plan that follows the guide is worth the guide steps still missing;
     // every other plan is searched, by its own estimate, only after those.
     double penalty = 0;
-    if (const PlanGuide* guide = plan_guide(plan)) {
+    if (const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr) {
       const PlanGuide::Match match = guide->match(plan);
-      if (match.follows) return g + static_cast<double>(guide->needed() - match.matched);
+      if (match.follows) {
+        double value = g + static_cast<double>(guide->needed() - match.matched + match.to_undo);
+        // After the world changed, of two plans equally far from the guide
+        // the one with fewer open conditions is nearer: keeping a range the
+        // guide agrees with beats taking it back to make it again.
+        if (guide->adapted())
+          for (const ks::AgendaEntry* task : agenda)
+            value += task->flaw_class() == common::kUnsupportedPrecondition ? kOpenConditionTie : 0;
+        return value;
+      }
       penalty = kOffGuidePenalty;
     }
     const bool relaxed_plan = heuristic_ == OpenConditionHeuristic::kRelaxedPlan && !hierarchical;
@@ -179,7 +221,8 @@ class BestFirst final : public ks::Strategy {
         const double cost = heuristics.decomposition.min_primitive_steps(plan.schema(step));
         if (std::isinf(cost)) return ks::kDeadEnd;
         h += cost;
-      } else if (flaw_class != common::kUnresolvedConflict) {
+      } else if (flaw_class != common::kUnresolvedConflict &&
+                 flaw_class != common::kContestedRange) {
         h += 1;
       }
     }
@@ -192,20 +235,21 @@ class BestFirst final : public ks::Strategy {
  private:
   // Above any value a plan that follows the guide can have.
   static constexpr double kOffGuidePenalty = 1e6;
+  // Below one step of work, so only a tie-break.
+  static constexpr double kOpenConditionTie = 1.0 / 64;
 
-  // The guide for the plan's task and CWD, searched for on first use and
-  // again whenever the CWD changes; nullptr when off or none was found.
-  const PlanGuide* plan_guide(const bb::Plan& plan) const {
-    if (!use_guide_) return nullptr;
-    std::size_t alive_facts = 0;
-    for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
-      alive_facts += plan.cwd_fact_alive(fact);
-    const GuideKey key{&plan.task(), plan.cwd_slot_count(), alive_facts};
-    if (!guide_key_ || !(*guide_key_ == key)) {
-      guide_key_ = key;
-      guide_ = make_plan_guide(plan, guide_limits_);
-    }
-    return guide_ ? &*guide_ : nullptr;
+  static common::ForwardSearchLimits guide_limits(const ks::OptionValues& options) {
+    common::ForwardSearchLimits limits;
+    limits.max_expansions = static_cast<std::size_t>(options.get_int("guide-expansions"));
+    limits.improvement_expansions =
+        static_cast<std::size_t>(options.get_int("guide-improvement-expansions"));
+    return limits;
+  }
+  static AdaptationLimits adaptation_limits(const ks::OptionValues& options) {
+    AdaptationLimits limits;
+    limits.bridge_expansions = static_cast<std::size_t>(options.get_int("bridge-expansions"));
+    limits.replan = guide_limits(options);
+    return limits;
   }
 
   static std::size_t compounds_before(const bb::Plan& plan, bb::StepId step) {
@@ -253,15 +297,8 @@ class BestFirst final : public ks::Strategy {
   bool hold_below_any_compound_;
   bool earliest_expansion_;
   bool use_guide_;
-  mutable common::ForwardSearchLimits guide_limits_;  // deadline: begin_run's
-  struct GuideKey {
-    const bb::PlanningTask* task;
-    std::size_t cwd_slots;
-    std::size_t cwd_facts;
-    friend bool operator==(const GuideKey&, const GuideKey&) = default;
-  };
-  mutable std::optional<GuideKey> guide_key_;
-  mutable std::optional<PlanGuide> guide_;
+  // The guide over the run: searched, adapted after root changes.
+  mutable GuideKeeper guides_;
   mutable std::shared_ptr<const common::TaskHeuristics> heuristics_;
   mutable const bb::PlanningTask* current_task_ = nullptr;
   // evaluate's working memory, kept across calls (same thread, see tables).
@@ -328,6 +365,11 @@ ks::StrategyInfo best_first_info() {
        ks::int_option("guide-expansions", 1000000,
                       "States the guide's search may expand before the strategy goes on "
                       "without a guide.",
+                      0, 100000000),
+       ks::int_option("bridge-expansions", 2000,
+                      "After the world changed under a plan, the states one search for a bridge "
+                      "(from the state reached into the rest of the old plan) may expand before "
+                      "a larger window, and then a new plan for the rest, is tried.",
                       0, 100000000),
        ks::int_option("guide-improvement-expansions", 20000,
                       "States the guide's search may expand, after its first plan, looking for "

@@ -1,5 +1,6 @@
 #include "plugins/best_first/plan_guide.h"
 
+#include <algorithm>
 #include <map>
 #include <utility>
 
@@ -30,17 +31,52 @@ PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> seque
                      std::vector<bb::ObjectId> goal_binding)
     : sequence_(std::move(sequence)), goal_binding_(std::move(goal_binding)) {
   compute_achievers(plan);
+  compute_needed();
+}
+
+PlanGuide::PlanGuide(const bb::Plan& plan, AdaptedSequence adapted)
+    : sequence_(std::move(adapted.steps)),
+      adapted_(true),
+      repair_(adapted.repair),
+      dropped_(std::move(adapted.dropped)) {
+  kept_.assign(sequence_.size() + 2, bb::kNoStep);
+  kept_position_.assign(plan.step_count(), -1);
+  for (std::size_t i = 0; i < adapted.plan_steps.size(); ++i) {
+    kept_[i + 1] = adapted.plan_steps[i];
+    if (kept_[i + 1] < kept_position_.size())
+      kept_position_[kept_[i + 1]] = static_cast<std::int64_t>(i + 1);
+  }
+  compute_achievers(plan);
+  compute_needed();
+}
+
+bool PlanGuide::old_range_agrees(const bb::Plan& plan, bb::RangeId id) const {
+  if (!adapted_ || !plan.range_alive(id)) return true;
+  const bb::Range& range = plan.range(id);
+  const auto position = [&](bb::StepId step) -> std::int64_t {
+    if (step == bb::kBeginStep) return 0;
+    if (step == bb::kEndStep) return static_cast<std::int64_t>(sequence_.size() + 1);
+    return step < kept_position_.size() ? kept_position_[step] : -1;
+  };
+  const std::int64_t consumer = position(range.consumer);
+  if (consumer < 0) return true;  // a dropped consumer: the range goes with it
+  const auto index = static_cast<std::uint32_t>(consumer);
+  if (range.precondition >= achiever_begin_[index + 1] - achiever_begin_[index]) return false;
+  return position(range.producer) == achiever(index, range.precondition);
+}
+
+void PlanGuide::compute_needed() {
   // The steps END needs: the closure of its achievers.
   const std::size_t n = sequence_.size();
-  std::vector<bool> needed(n + 2, false);
+  needed_step_.assign(n + 2, false);
   std::vector<std::uint32_t> stack{static_cast<std::uint32_t>(n + 1)};
   while (!stack.empty()) {
     const std::uint32_t step = stack.back();
     stack.pop_back();
     for (std::uint32_t k = achiever_begin_[step]; k < achiever_begin_[step + 1]; ++k) {
       const std::uint32_t producer = achievers_[k];
-      if (producer == 0 || needed[producer]) continue;
-      needed[producer] = true;
+      if (producer == 0 || needed_step_[producer]) continue;
+      needed_step_[producer] = true;
       ++needed_;
       stack.push_back(producer);
     }
@@ -191,10 +227,93 @@ bool PlanGuide::links_and_orders_agree(const bb::Plan& plan) const {
       }
     }
   }
+  return orders_agree(plan, mapped);
+}
+
+bool PlanGuide::orders_agree(const bb::Plan& plan, std::span<const bb::StepId> mapped) const {
   for (const bb::StepId a : mapped)
     for (const bb::StepId b : mapped)
       if (index_of_step_[a] > index_of_step_[b] && plan.necessarily_before(a, b)) return false;
   return true;
+}
+
+PlanGuide::Match PlanGuide::match_adapted(const bb::Plan& plan) const {
+  Match result;
+  const std::size_t n = sequence_.size();
+  const bb::Domain& domain = plan.domain();
+  guide_step_used_.assign(n + 2, false);
+  std::vector<bb::StepId>& mapped = worklist_;
+  mapped.clear();
+  // The kept steps stand for their guide steps by identity. One that has
+  // timed out, or was excised after it did, has done its part; one that is
+  // gone otherwise leaves its guide step to a new step.
+  for (std::uint32_t i = 1; i <= n; ++i) {
+    const bb::StepId s = kept_[i];
+    if (s == bb::kNoStep || s >= plan.step_count()) continue;
+    if (plan.state(s) == bb::StepState::kTimedOut) {
+      guide_step_used_[i] = true;
+      result.matched += needed_step_[i];
+      if (plan.alive(s)) index_of_step_[s] = i;
+      continue;
+    }
+    if (!plan.alive(s)) continue;
+    if (!can_stand_for(plan, s, i)) return Match{};
+    index_of_step_[s] = i;
+    guide_step_used_[i] = true;
+    result.matched += needed_step_[i];
+    mapped.push_back(s);
+  }
+  // Ranges: a new step takes its guide step from the range it supports; a
+  // range the guide gives another producer is work to undo if the world
+  // changed after it was made, and leaves the guide if it was made since.
+  std::vector<bb::StepId> frontier(mapped.begin(), mapped.end());
+  frontier.push_back(bb::kEndStep);
+  while (!frontier.empty()) {
+    const bb::StepId consumer = frontier.back();
+    frontier.pop_back();
+    if (plan.state(consumer) == bb::StepState::kTimedOut) continue;
+    const auto consumer_index = static_cast<std::uint32_t>(index_of_step_[consumer]);
+    const std::uint32_t precondition_count =
+        achiever_begin_[consumer_index + 1] - achiever_begin_[consumer_index];
+    for (const bb::RangeId id : plan.ranges_consumed_by(consumer)) {
+      if (!plan.range_alive(id)) continue;
+      const bb::Range& range = plan.range(id);
+      if (range.precondition >= precondition_count) return Match{};
+      const std::uint32_t expected = achiever(consumer_index, range.precondition);
+      const bb::StepId producer = range.producer;
+      bool agrees = false;
+      if (producer == bb::kBeginStep) {
+        agrees = expected == 0;
+      } else if (index_of_step_[producer] >= 0) {
+        agrees = index_of_step_[producer] == expected;
+      } else if (expected != 0 && !guide_step_used_[expected] &&
+                 !std::binary_search(dropped_.begin(), dropped_.end(), producer) &&
+                 plan.state(producer) == bb::StepState::kUnexecuted &&
+                 can_stand_for(plan, producer, expected)) {
+        index_of_step_[producer] = expected;
+        guide_step_used_[expected] = true;
+        result.matched += needed_step_[expected];
+        mapped.push_back(producer);
+        frontier.push_back(producer);
+        agrees = true;
+      }
+      if (agrees) continue;
+      if (!plan.made_before_world_change(id)) return Match{};
+      ++result.to_undo;
+    }
+  }
+  // Every other real step must be one the adaptation dropped, still to go.
+  for (bb::StepId s = 2; s < plan.step_count(); ++s) {
+    if (!plan.alive(s) || index_of_step_[s] >= 0 || plan.kind(s) != bb::StepKind::kPrimitive ||
+        plan.state(s) == bb::StepState::kTimedOut ||
+        common::is_synthetic_action(domain, plan.schema(s)))
+      continue;
+    if (!std::binary_search(dropped_.begin(), dropped_.end(), s)) return Match{};
+    ++result.to_undo;
+  }
+  if (!orders_agree(plan, mapped)) return Match{};
+  result.follows = true;
+  return result;
 }
 
 PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
@@ -203,6 +322,7 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
   index_of_step_.assign(plan.step_count(), -1);
   index_of_step_[bb::kBeginStep] = 0;
   index_of_step_[bb::kEndStep] = static_cast<std::int64_t>(end_index);
+  if (adapted_) return match_adapted(plan);
   if (hierarchical_) {
     std::size_t matched = 0;
     if (!match_hierarchy(plan, matched)) return result;

@@ -26,6 +26,16 @@
 // Numbering: guide step i in [1, size()] is the sequence's element i - 1;
 // 0 stands for BEGIN and size() + 1 for END.
 //
+// An adapted guide (plan_adaptation.h) comes from the plan itself after the
+// world changed: each of its steps either keeps a step of the plan (those
+// stand for it by identity: executing and committed steps included) or is
+// new (a bridge step, which a new plan step stands for through the ranges,
+// as above). The plan may still hold the steps the adaptation dropped and
+// ranges made before the world's change that the guide gives another
+// producer (Plan::made_before_world_change): both are work still to do (an
+// excision, a retraction) rather than a reason not to follow, but a range
+// made after the change must agree with the guide.
+//
 // A goal with variables (PDDL `exists`): the search grounds it lazily (one
 // goal instance per assignment, tried in its goal test, see
 // common::LiftedGoal) and the guide keeps the instance the sequence
@@ -35,6 +45,7 @@
 // progression HTN search takes ground goals only): the strategy then
 // searches the plan space by its own estimate.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -43,6 +54,7 @@
 #include <vector>
 
 #include "blackboard/plan.h"
+#include "plugins/best_first/plan_adaptation.h"
 #include "plugins/common/forward_search.h"
 #include "plugins/common/htn_search.h"
 
@@ -58,6 +70,24 @@ class PlanGuide {
             std::vector<blackboard::ObjectId> goal_binding = {});
   // A decomposition of the plan's initial task network.
   PlanGuide(const blackboard::Plan& plan, common::HtnSearchResult decomposition);
+  // The plan's own steps mended after a change of the world.
+  PlanGuide(const blackboard::Plan& plan, AdaptedSequence adapted);
+
+  bool adapted() const { return adapted_; }
+  // Adapted guides: whether the adaptation left plan step `step` out (it
+  // is to be excised, not completed).
+  bool drops(blackboard::StepId step) const {
+    return std::binary_search(dropped_.begin(), dropped_.end(), step);
+  }
+  // Adapted guides: whether a range made before the world changed links
+  // what the guide links (its producer is the guide's achiever of the
+  // consumer's precondition). Such a range joins steps that existed before
+  // the change, so the kept steps alone decide; a range into a dropped
+  // step goes with it and counts as agreeing. True for other guides.
+  bool old_range_agrees(const blackboard::Plan& plan, blackboard::RangeId range) const;
+  const AdaptedSequence::Repair& repair() const { return repair_; }
+  // The ground steps, in order.
+  const std::vector<common::GroundStep>& sequence() const { return sequence_; }
 
   std::size_t size() const { return sequence_.size(); }
   // The work the guide leads to, counted as the strategy's g counts it:
@@ -69,8 +99,20 @@ class PlanGuide {
   struct Match {
     bool follows = false;     // the plan follows the guide (see above)
     std::size_t matched = 0;  // of needed(): the plan's steps and expansions standing for it
+    // Adapted guides: dropped steps still in the plan and old ranges the
+    // guide gives another producer, each one fix away from the guide.
+    std::size_t to_undo = 0;
   };
   Match match(const blackboard::Plan& plan) const;
+  // After match(plan): the guide step (1-based) plan step `step` stands
+  // for, or -1.
+  std::int64_t position_of(blackboard::StepId step) const {
+    return step < index_of_step_.size() ? index_of_step_[step] : -1;
+  }
+  // The objects guide step `position` (1-based) binds its arguments to.
+  const std::vector<blackboard::ObjectId>& objects_of(std::size_t position) const {
+    return sequence_[position - 1].binding;
+  }
 
  private:
   // The guide step whose effect supports precondition `index` of guide step
@@ -79,6 +121,7 @@ class PlanGuide {
     return achievers_[achiever_begin_[step] + index];
   }
   void compute_achievers(const blackboard::Plan& plan);
+  void compute_needed();
   bool can_denote(const blackboard::Plan& plan, blackboard::StepId step,
                   std::span<const blackboard::ObjectId> objects) const;
   bool can_stand_for(const blackboard::Plan& plan, blackboard::StepId step,
@@ -89,6 +132,10 @@ class PlanGuide {
   // Whether the ranges and orderings of the steps index_of_step_ maps agree
   // with the guide.
   bool links_and_orders_agree(const blackboard::Plan& plan) const;
+  Match match_adapted(const blackboard::Plan& plan) const;
+  // Whether no ordering of the plan puts two of the steps index_of_step_
+  // maps against the sequence's order.
+  bool orders_agree(const blackboard::Plan& plan, std::span<const blackboard::StepId> mapped) const;
 
   std::vector<common::GroundStep> sequence_;
   std::vector<blackboard::ObjectId> goal_binding_;  // empty for a ground goal
@@ -96,6 +143,12 @@ class PlanGuide {
   std::vector<std::uint32_t> achievers_;
   std::size_t needed_ = 0;
   bool hierarchical_ = false;
+  bool adapted_ = false;
+  AdaptedSequence::Repair repair_ = AdaptedSequence::Repair::kNone;
+  std::vector<bool> needed_step_;                 // per guide step incl. BEGIN and END
+  std::vector<blackboard::StepId> kept_;          // adapted: per guide step, the plan step it keeps
+  std::vector<blackboard::StepId> dropped_;       // adapted: ascending
+  std::vector<std::int64_t> kept_position_;       // adapted: per plan step id, its guide step or -1
   std::vector<common::DecompositionNode> nodes_;  // HTN only
   std::vector<std::uint32_t> roots_;
   // match's working memory (the strategy calls from one thread).

@@ -7,6 +7,7 @@ target_link_libraries(ipem_builtin_plugins
     ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
     ipem_plugin_excise_range_static ipem_plugin_execute_static
     ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
-    ipem_plugin_excise_redundant_static ipem_plugin_best_first_static
+    ipem_plugin_excise_redundant_static ipem_plugin_retract_range_static
+    ipem_plugin_best_first_static
     ipem_plugin_ipem_strategy_static)
 target_include_directories(ipem_builtin_plugins PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)

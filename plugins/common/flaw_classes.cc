@@ -18,7 +18,7 @@ std::optional<std::size_t> paper_class_rank(std::string_view flaw_class) {
 bool is_execution_class(std::string_view flaw_class) {
   return flaw_class == kUnsupportedRange || flaw_class == kUnextendedRange ||
          flaw_class == kTimedOutAction || flaw_class == kUnexecutedAction ||
-         flaw_class == kRedundantAction;
+         flaw_class == kRedundantAction || flaw_class == kContestedRange;
 }
 
 bool awaits_expansion(const bb::Plan& plan, const knowledge_sources::Flaw& flaw,

@@ -22,6 +22,9 @@ inline constexpr std::string_view kUnsupportedPrecondition = "unsupported-precon
 inline constexpr std::string_view kUnexpandedAction = "unexpanded-action";
 inline constexpr std::string_view kUnexecutedAction = "unexecuted-action";
 inline constexpr std::string_view kRedundantAction = "redundant-action";
+// Not the paper's: a range made before the world changed that the plan now
+// disputes (plugins/retract_range), which repair may take back.
+inline constexpr std::string_view kContestedRange = "contested-range";
 
 // The order of paper section 3.4 in which the ipem strategy fixes classes.
 // Redundant actions, which the paper lists apart, come just before

@@ -1,0 +1,161 @@
+#include "plugins/best_first/guide_keeper.h"
+
+#include <spdlog/spdlog.h>
+
+#include <utility>
+#include <vector>
+
+namespace ipem::plugins::best_first {
+
+namespace bb = ipem::blackboard;
+
+namespace {
+
+std::vector<bb::GroundAtom> cwd_atoms(const bb::Plan& plan) {
+  std::vector<bb::GroundAtom> atoms;
+  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+    if (plan.cwd_fact_alive(fact)) atoms.push_back(plan.cwd_fact(fact));
+  return atoms;
+}
+
+std::string_view repair_name(AdaptedSequence::Repair repair) {
+  switch (repair) {
+    case AdaptedSequence::Repair::kNone:
+      return "unchanged";
+    case AdaptedSequence::Repair::kDropped:
+      return "steps the world made unnecessary dropped";
+    case AdaptedSequence::Repair::kBridged:
+      return "bridged";
+    case AdaptedSequence::Repair::kReplanned:
+      return "replanned";
+  }
+  return "?";
+}
+
+}  // namespace
+
+GuideKeeper::Key GuideKeeper::key_of(const bb::Plan& plan) {
+  std::size_t alive = 0;
+  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+    alive += plan.cwd_fact_alive(fact);
+  return Key{&plan.task(), plan.cwd_slot_count(), alive};
+}
+
+common::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
+  const bb::Problem& problem = plan.problem();
+  if (problem.has_htn) return nullptr;
+  if (space_task_ != &plan.task()) {
+    space_.reset();
+    space_task_ = &plan.task();
+    space_failed_ = false;
+  }
+  const std::vector<bb::GroundAtom> cwd = cwd_atoms(plan);
+  if (space_ && space_->covers(cwd)) return space_.get();
+  if (space_) {
+    space_ = space_->extended_by(cwd);
+  } else if (!space_failed_) {
+    if (!problem.goal_parameters.empty()) {
+      const common::LiftedGoal goal{problem.goal_parameters, &problem.goal};
+      space_ = common::SearchSpace::build(plan.task(), cwd, {}, &goal);
+    } else if (const std::optional<std::vector<common::GroundGoal>> goals = ground_goals(plan)) {
+      space_ = common::SearchSpace::build(plan.task(), cwd, *goals);
+    }
+  }
+  // A goal unreachable from every state seen, or goals with no ground form.
+  space_failed_ = space_ == nullptr;
+  return space_.get();
+}
+
+std::optional<PlanGuide> GuideKeeper::search(const bb::Plan& plan) {
+  ++statistics_.searched;
+  common::SearchSpace* space = space_for(plan);
+  if (space == nullptr) return make_plan_guide(plan, limits_);
+  common::ForwardSearchResult found = space->plan(space->state(cwd_atoms(plan)), limits_);
+  if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+  if (!plan.problem().goal_parameters.empty())
+    return PlanGuide(plan, std::move(found.plan), std::move(found.goal_binding));
+  return PlanGuide(plan, std::move(found.plan));
+}
+
+std::optional<PlanGuide> GuideKeeper::adapt(const bb::Plan& plan) {
+  common::SearchSpace* space = space_for(plan);
+  if (space == nullptr) return std::nullopt;
+  // What the guide the plan followed said of its steps: their order and
+  // objects, for what the plan's own orders and bindings leave open.
+  std::vector<std::vector<bb::ObjectId>> hint;
+  std::vector<std::int64_t> order_hint;
+  if (guide_) {
+    guide_->match(plan);
+    hint.resize(plan.step_count());
+    order_hint.assign(plan.step_count(), -1);
+    for (bb::StepId s = 2; s < plan.step_count(); ++s) {
+      const std::int64_t position = guide_->position_of(s);
+      if (position < 1 || static_cast<std::size_t>(position) > guide_->size()) continue;
+      order_hint[s] = position;
+      hint[s] = guide_->objects_of(static_cast<std::size_t>(position));
+    }
+  }
+  const auto started = std::chrono::steady_clock::now();
+  std::optional<AdaptedSequence> adapted = adapt_plan(plan, *space, hint, order_hint, adaptation_);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (!adapted) return std::nullopt;
+  ++statistics_.adapted;
+  statistics_.bridged += adapted->repair == AdaptedSequence::Repair::kBridged;
+  statistics_.replanned += adapted->repair == AdaptedSequence::Repair::kReplanned;
+  if (auto logger = spdlog::get("ipem"); logger && logger->should_log(spdlog::level::debug))
+    logger->debug("guide adapted from the plan in {:.6f} s: {} ({} steps, bridge {}, {} dropped)",
+                  seconds, repair_name(adapted->repair), adapted->steps.size(),
+                  adapted->bridge_length, adapted->dropped.size());
+  return PlanGuide(plan, std::move(*adapted));
+}
+
+GuideKeeper::StepsToCome GuideKeeper::steps_to_come(const bb::Plan& plan) {
+  StepsToCome steps;
+  for (bb::StepId s = 2; s < plan.step_count(); ++s)
+    if (plan.alive(s) && plan.kind(s) == bb::StepKind::kPrimitive &&
+        plan.state(s) != bb::StepState::kTimedOut)
+      steps.emplace_back(s, plan.state(s));
+  return steps;
+}
+
+const PlanGuide* GuideKeeper::guide(const bb::Plan& plan) {
+  const Key key = key_of(plan);
+  if (!key_ || !(*key_ == key)) {
+    key_ = key;
+    guide_ = search(plan);
+  }
+  return guide_ ? &*guide_ : nullptr;
+}
+
+void GuideKeeper::new_root(const bb::Plan& plan, knowledge_sources::RootChange change) {
+  using knowledge_sources::RootChange;
+  if (change == RootChange::kStart) {
+    // A new plan (a fresh start reuses the strategy): nothing of the old
+    // one's guide applies to its steps.
+    key_.reset();
+    guide_.reset();
+    return;
+  }
+  if (plan.problem().has_htn) {
+    // The progression guide is searched again once the CWD has changed.
+    if (change == RootChange::kWorldChange) key_.reset();
+    return;
+  }
+  // Nothing was followed yet (no plan rated since the root changed): leave
+  // the guide to be made when one is.
+  if (!key_) return;
+  StepsToCome steps = steps_to_come(plan);
+  // A commitment that changed no step (an excision the world caused: ranges
+  // and their bindings only) leaves the adapted sequence as it was.
+  if (change == RootChange::kCommitment && guide_ && guide_->adapted() && steps == adapted_for_ &&
+      *key_ == key_of(plan))
+    return;
+  adapted_for_ = std::move(steps);
+  std::optional<PlanGuide> adapted = adapt(plan);
+  if (!adapted && change == RootChange::kWorldChange) adapted = search(plan);
+  guide_ = std::move(adapted);
+  key_ = key_of(plan);
+}
+
+}  // namespace ipem::plugins::best_first

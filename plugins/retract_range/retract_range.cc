@@ -1,0 +1,182 @@
+#include "plugins/retract_range/retract_range.h"
+
+#include <algorithm>
+#include <sstream>
+#include <utility>
+
+#include "blackboard/plan_names.h"
+#include "plugins/common/flaw_classes.h"
+#include "plugins/common/threats.h"
+
+namespace ipem::plugins::retract_range {
+namespace {
+
+namespace bb = ipem::blackboard;
+using knowledge_sources::Fix;
+using knowledge_sources::Flaw;
+using knowledge_sources::KnowledgeSource;
+using knowledge_sources::KnowledgeSourceInfo;
+using knowledge_sources::OptionValues;
+using knowledge_sources::StepRange;
+
+constexpr double kKeepCost = 0;
+constexpr double kRetractCost = 1;
+
+// Whether unexecuted primitive `step` has a precondition no live range
+// supports.
+bool lost_support(const bb::Plan& plan, bb::StepId step) {
+  if (step == bb::kBeginStep || !plan.alive(step) || plan.kind(step) != bb::StepKind::kPrimitive ||
+      plan.state(step) != bb::StepState::kUnexecuted)
+    return false;
+  const std::size_t preconditions = plan.preconditions(step).size();
+  std::size_t supported = 0;
+  // A precondition has at most one live range (reduce supports it once).
+  for (const bb::RangeId r : plan.ranges_consumed_by(step)) supported += plan.range_alive(r);
+  return supported < preconditions;
+}
+
+// The step effects that may clobber, by predicate: what a threat test has
+// to look at for a range protecting a literal of that predicate.
+using EffectIndex = std::vector<std::vector<std::pair<bb::StepId, std::uint32_t>>>;
+
+EffectIndex clobbering_effects(const bb::Plan& plan) {
+  EffectIndex index(plan.domain().predicates.size());
+  for (bb::StepId s = 0; s < plan.step_count(); ++s) {
+    if (!common::can_clobber(plan, s)) continue;
+    const std::span<const bb::PlanLiteral> effects = plan.effects(s);
+    for (std::uint32_t e = 0; e < effects.size(); ++e)
+      if (effects[e].predicate < index.size()) index[effects[e].predicate].emplace_back(s, e);
+  }
+  return index;
+}
+
+class RetractRange final : public KnowledgeSource {
+ public:
+  explicit RetractRange(const OptionValues& options)
+      : info_(retract_range_info()),
+        mode_(options.get_string("codesignation") == "possible"
+                  ? common::ThreatCodesignation::kPossible
+                  : common::ThreatCodesignation::kNecessary) {}
+
+  const KnowledgeSourceInfo& info() const override { return info_; }
+
+  void detect(const bb::Plan& plan, StepRange steps, std::vector<Flaw>& out) const override {
+    // Nothing is contested in a plan the world has not changed since its
+    // ranges were made: the usual case, answered without looking further.
+    if (plan.world_epoch() == 0) return;
+    const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
+    std::optional<EffectIndex> effects;  // built once per call, when a range needs it
+    for (bb::StepId consumer = steps.first; consumer < last; ++consumer) {
+      if (!plan.alive(consumer) || plan.state(consumer) != bb::StepState::kUnexecuted) continue;
+      for (const bb::RangeId r : plan.ranges_consumed_by(consumer)) {
+        if (!candidate(plan, r)) continue;
+        if (!effects) effects = clobbering_effects(plan);
+        if (const std::optional<std::uint32_t> reason = contested(plan, r, *effects))
+          out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, *reason}});
+      }
+    }
+  }
+
+  std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
+    const bb::RangeId range = flaw.key[2];
+    if (!still_contested(plan, flaw)) return {};
+    return {Fix{kKeep, {range}, true, kKeepCost}, Fix{kRetract, {range}, true, kRetractCost}};
+  }
+
+  bool apply(bb::Plan& plan, const Flaw& flaw, const Fix& fix) const override {
+    if (!still_contested(plan, flaw) || fix.data[0] != flaw.key[2]) return false;
+    const bb::RangeId range = flaw.key[2];
+    const bb::Range protection = plan.range(range);
+    const bool closed_world = plan.closed_world(range);
+    if (!plan.remove_range(range)) return false;
+    if (fix.kind == kRetract) return true;
+    if (fix.kind != kKeep) return false;
+    // The same range again, made now: same ends, same literal, same
+    // bindings, but of the new world.
+    if (closed_world)
+      return plan.add_closed_world_range(protection.consumer, protection.precondition).has_value();
+    return plan
+        .add_range(protection.producer, protection.effect, protection.consumer,
+                   protection.precondition)
+        .has_value();
+  }
+
+  std::string describe(const bb::Plan& plan, const Flaw& flaw) const override {
+    const bb::RangeId range = flaw.key[2];
+    std::ostringstream out;
+    out << "contested range r" << range;
+    if (range < plan.range_count()) {
+      const bb::PlanNamer names(plan);
+      const bb::Range& protection = plan.range(range);
+      out << " " << names.literal(plan.consumed_literal(range)) << " from s" << protection.producer
+          << " to s" << protection.consumer;
+    }
+    out << (flaw.key[3] == kThreatened ? ", made before the world changed, now threatened"
+                                       : ", made before the world changed, its producer has "
+                                         "lost its own support");
+    return out.str();
+  }
+
+ private:
+  static bool candidate(const bb::Plan& plan, bb::RangeId r) {
+    return plan.range_alive(r) && plan.made_before_world_change(r) && !plan.range_unsupported(r);
+  }
+
+  std::optional<std::uint32_t> contested(const bb::Plan& plan, bb::RangeId r,
+                                         const EffectIndex& effects) const {
+    const bb::PlanLiteral literal = plan.consumed_literal(r);
+    if (literal.predicate < effects.size())
+      for (const auto& [step, effect] : effects[literal.predicate])
+        if (common::threatens(plan, step, effect, r, mode_)) return kThreatened;
+    if (lost_support(plan, plan.range(r).producer)) return kProducerUnsupported;
+    return std::nullopt;
+  }
+
+  bool still_contested(const bb::Plan& plan, const Flaw& flaw) const {
+    const bb::RangeId range = flaw.key[2];
+    if (!candidate(plan, range) || plan.range(range).consumer != flaw.key[0] ||
+        plan.state(flaw.key[0]) != bb::StepState::kUnexecuted)
+      return false;
+    if (flaw.key[3] == kProducerUnsupported) return lost_support(plan, plan.range(range).producer);
+    const bb::PlanLiteral literal = plan.consumed_literal(range);
+    for (bb::StepId s = 0; s < plan.step_count(); ++s) {
+      if (!common::can_clobber(plan, s)) continue;
+      const std::span<const bb::PlanLiteral> effects = plan.effects(s);
+      for (std::uint32_t e = 0; e < effects.size(); ++e)
+        if (effects[e].predicate == literal.predicate &&
+            common::threatens(plan, s, e, range, mode_))
+          return true;
+    }
+    return false;
+  }
+
+  KnowledgeSourceInfo info_;
+  common::ThreatCodesignation mode_;
+};
+
+}  // namespace
+
+KnowledgeSourceInfo retract_range_info() {
+  return KnowledgeSourceInfo{
+      "retract-range",
+      "1.0",
+      "Finds the protection ranges made before the world's latest change that the plan now "
+      "disputes: threatened by a step, or produced by a step that has lost its own support. "
+      "Fixes keep the range as a range of the new world (keep) or take it back so that its "
+      "precondition is supported anew (retract): refinement retraction, after Hanks & Weld's "
+      "SPA, which plan repair needs where the old plan's ranges leave no room for the steps "
+      "the new world asks for.",
+      std::string(common::kContestedRange),
+      blackboard::kAllEvents,
+      {knowledge_sources::enum_option(
+          "codesignation", {"necessary", "possible"}, "necessary",
+          "When a clobber counts as a threat: when the atoms necessarily codesignate, or when "
+          "they possibly do; set it as linearize's.")},
+      {"keep", "retract"}};
+}
+
+knowledge_sources::KnowledgeSourceFactory retract_range_factory() {
+  return [](const OptionValues& options) { return std::make_unique<RetractRange>(options); };
+}
+
+}  // namespace ipem::plugins::retract_range

@@ -1,0 +1,60 @@
+#pragma once
+// `retract-range`: the contested-range flaw, a protection range the
+// planner made before the world's latest change that the plan now disputes,
+// fixed by taking the range back (refinement retraction, after Hanks &
+// Weld's SPA) or by keeping it as it is.
+//
+// Why: plan-space repair keeps every range it can, but a range that was the
+// right choice for the old world may be the wrong one for the new. In the
+// one-arm blocks world a block dropped on the first block to pick up needs
+// a bridge (unstack it, put it down) before the first step; the bridge takes
+// `arm-empty` from BEGIN, and the first step's range `arm-empty` from BEGIN
+// must now come from the bridge's put-down instead. No promotion or
+// demotion can make room for the bridge (it must come after BEGIN and before
+// the step it serves), so without retraction the repair is a dead end. A
+// range made after the change was made in the light of the new world and is
+// left alone; so is every range of a plan the world never touched, so
+// planning from scratch never sees this flaw.
+//
+// Flaw: a live range R (producer P, consumer C, C's precondition L) that is
+// supported (not excise-range's unsupported range), whose consumer has not
+// started (END counts), that was made before the world's latest change
+// (Plan::made_before_world_change), and that is disputed:
+//   - threatened: some step can clobber L between P and C (the threat test
+//     of plugins/common/threats.h, read as option `codesignation` says,
+//     which should match linearize's); or
+//   - its producer lost its support: P is an unexecuted step with a
+//     precondition no live range supports (a range the world broke was
+//     excised), so P may itself have to go.
+//   Flaw::key = {C, L's index, R, reason} (reason 0: threatened, 1: the
+//   producer lost its support), anchored at the consumer.
+//
+// Fixes (Fix::kind indexes {"keep", "retract"}; both backtrackable, so the
+// search may take either and come back):
+//   keep     cost 0, data {R}: the range is made again, identical (same
+//            producer, effect or CWD fact, consumer and precondition, so the
+//            same bindings), as a range of the new world: it is no longer
+//            contested, and a conflict on it is linearize's to resolve.
+//            apply = remove_range(R), then add_range (add_closed_world_range
+//            for a closed-world range); false when that is refused.
+//   retract  cost 1, data {R}: remove_range(R); C's precondition is open
+//            again, for reduce to support anew (from another producer, or
+//            the same one if that still serves).
+// apply returns false when R is no longer contested.
+//
+// Option `codesignation` (`necessary` | `possible`, default `necessary`):
+// which clobbers count as threats, as linearize's option of the same name.
+
+#include "knowledge_sources/plugin_api.h"
+
+namespace ipem::plugins::retract_range {
+
+inline constexpr std::uint32_t kKeep = 0;  // Fix::kind values, as in the info
+inline constexpr std::uint32_t kRetract = 1;
+inline constexpr std::uint32_t kThreatened = 0;  // Flaw::key[3]
+inline constexpr std::uint32_t kProducerUnsupported = 1;
+
+knowledge_sources::KnowledgeSourceInfo retract_range_info();
+knowledge_sources::KnowledgeSourceFactory retract_range_factory();
+
+}  // namespace ipem::plugins::retract_range
