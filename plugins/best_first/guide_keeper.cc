@@ -1,7 +1,7 @@
 #include "plugins/best_first/guide_keeper.h"
 
-#include <spdlog/spdlog.h>
-
+#include <cstdio>
+#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -49,7 +49,9 @@ common::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
     space_task_ = &plan.task();
     space_failed_ = false;
   }
-  const std::vector<bb::GroundAtom> cwd = cwd_atoms(plan);
+  // Grounded from what the executing steps will add too: a plan the CWD
+  // alone cannot reach may be one their effects lead to.
+  const std::vector<bb::GroundAtom> cwd = atoms_to_expect(plan);
   if (space_ && space_->covers(cwd)) return space_.get();
   if (space_) {
     space_ = space_->extended_by(cwd);
@@ -95,18 +97,15 @@ std::optional<PlanGuide> GuideKeeper::adapt(const bb::Plan& plan) {
       hint[s] = guide_->objects_of(static_cast<std::size_t>(position));
     }
   }
-  const auto started = std::chrono::steady_clock::now();
   std::optional<AdaptedSequence> adapted = adapt_plan(plan, *space, hint, order_hint, adaptation_);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (!adapted) return std::nullopt;
   ++statistics_.adapted;
   statistics_.bridged += adapted->repair == AdaptedSequence::Repair::kBridged;
   statistics_.replanned += adapted->repair == AdaptedSequence::Repair::kReplanned;
-  if (auto logger = spdlog::get("ipem"); logger && logger->should_log(spdlog::level::debug))
-    logger->debug("guide adapted from the plan in {:.6f} s: {} ({} steps, bridge {}, {} dropped)",
-                  seconds, repair_name(adapted->repair), adapted->steps.size(),
-                  adapted->bridge_length, adapted->dropped.size());
+  if (std::getenv("IPEM_DEBUG_ADAPT"))
+    std::fprintf(stderr, "guide adapted: %s (%zu steps, bridge %zu, %zu dropped)\n",
+                 std::string(repair_name(adapted->repair)).c_str(), adapted->steps.size(),
+                 adapted->bridge_length, adapted->dropped.size());
   return PlanGuide(plan, std::move(*adapted));
 }
 
@@ -119,13 +118,33 @@ GuideKeeper::StepsToCome GuideKeeper::steps_to_come(const bb::Plan& plan) {
   return steps;
 }
 
+namespace {
+
+bool has_broken_ranges(const bb::Plan& plan) {
+  for (bb::RangeId r = 0; r < plan.range_count(); ++r)
+    if (plan.range_alive(r) && plan.range_unsupported(r)) return true;
+  return false;
+}
+
+}  // namespace
+
 const PlanGuide* GuideKeeper::guide(const bb::Plan& plan) {
+  if (adaptation_pending_) adapt_now(plan, true);
   const Key key = key_of(plan);
   if (!key_ || !(*key_ == key)) {
     key_ = key;
     guide_ = search(plan);
   }
   return guide_ ? &*guide_ : nullptr;
+}
+
+void GuideKeeper::adapt_now(const bb::Plan& plan, bool world_changed) {
+  adaptation_pending_ = false;
+  adapted_for_ = steps_to_come(plan);
+  std::optional<PlanGuide> adapted = adapt(plan);
+  if (!adapted && world_changed) adapted = search(plan);
+  guide_ = std::move(adapted);
+  key_ = key_of(plan);
 }
 
 void GuideKeeper::new_root(const bb::Plan& plan, knowledge_sources::RootChange change) {
@@ -135,6 +154,7 @@ void GuideKeeper::new_root(const bb::Plan& plan, knowledge_sources::RootChange c
     // one's guide applies to its steps.
     key_.reset();
     guide_.reset();
+    adaptation_pending_ = false;
     return;
   }
   if (plan.problem().has_htn) {
@@ -145,17 +165,19 @@ void GuideKeeper::new_root(const bb::Plan& plan, knowledge_sources::RootChange c
   // Nothing was followed yet (no plan rated since the root changed): leave
   // the guide to be made when one is.
   if (!key_) return;
-  StepsToCome steps = steps_to_come(plan);
+  const bool world_changed = change == RootChange::kWorldChange || adaptation_pending_;
+  if (has_broken_ranges(plan)) {
+    // The excisions come first (they are commitments); adapt after them.
+    adaptation_pending_ = true;
+    key_ = key_of(plan);
+    return;
+  }
   // A commitment that changed no step (an excision the world caused: ranges
   // and their bindings only) leaves the adapted sequence as it was.
-  if (change == RootChange::kCommitment && guide_ && guide_->adapted() && steps == adapted_for_ &&
+  if (!world_changed && guide_ && guide_->adapted() && steps_to_come(plan) == adapted_for_ &&
       *key_ == key_of(plan))
     return;
-  adapted_for_ = std::move(steps);
-  std::optional<PlanGuide> adapted = adapt(plan);
-  if (!adapted && change == RootChange::kWorldChange) adapted = search(plan);
-  guide_ = std::move(adapted);
-  key_ = key_of(plan);
+  adapt_now(plan, world_changed);
 }
 
 }  // namespace ipem::plugins::best_first

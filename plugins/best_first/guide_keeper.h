@@ -80,12 +80,17 @@ class GuideKeeper {
   using StepsToCome = std::vector<std::pair<blackboard::StepId, blackboard::StepState>>;
   static StepsToCome steps_to_come(const blackboard::Plan& plan);
   std::optional<PlanGuide> adapt(const blackboard::Plan& plan);
+  void adapt_now(const blackboard::Plan& plan, bool world_changed);
 
   common::ForwardSearchLimits limits_;
   AdaptationLimits adaptation_;
   std::optional<Key> key_;
   std::optional<PlanGuide> guide_;
   StepsToCome adapted_for_;  // steps_to_come of the plan guide_ was adapted from
+  // The world changed while ranges it broke were still in the plan: their
+  // bindings still tie the steps to the old world, so the adaptation waits
+  // until they are excised (the next commitments), or until a plan is rated.
+  bool adaptation_pending_ = false;
   std::unique_ptr<common::SearchSpace> space_;
   const blackboard::PlanningTask* space_task_ = nullptr;
   bool space_failed_ = false;  // no space for space_task_ (see space_for)

@@ -24,7 +24,7 @@ bool still_to_come(const bb::Plan& plan, bb::StepId s) {
 }
 
 // The plan's steps still to come, in an order the plan's orderings allow,
-// each with one object per argument.
+// each with one object per argument (filled in by the replay's grounding).
 struct Remaining {
   std::vector<bb::StepId> steps;
   std::vector<GroundStep> ground;
@@ -32,7 +32,6 @@ struct Remaining {
 };
 
 std::optional<Remaining> remaining_steps(const bb::Plan& plan,
-                                         std::span<const std::vector<bb::ObjectId>> hint,
                                          std::span<const std::int64_t> order_hint) {
   std::vector<bb::StepId> steps;
   for (bb::StepId s = 2; s < plan.step_count(); ++s) {
@@ -66,48 +65,122 @@ std::optional<Remaining> remaining_steps(const bb::Plan& plan,
       if (!placed[i] && plan.necessarily_before(steps[best], steps[i])) --waiting[i];
   }
   for (const bb::StepId s : out.steps) out.executing += plan.state(s) == bb::StepState::kExecuting;
-
-  // One object per argument: what the bindings say, else the guide's
-  // object, else the first object the class may denote, keeping classes
-  // apart that must differ.
-  const bb::Codesignation& bindings = plan.bindings();
-  std::unordered_map<bb::VarId, bb::ObjectId> chosen;  // class root -> object
-  const auto clashes = [&](bb::VarId root, bb::ObjectId object) {
-    for (const auto& [other, value] : chosen)
-      if (value == object && other != root && bindings.separated(root, other)) return true;
-    return false;
-  };
-  for (const bb::StepId s : out.steps) {
-    GroundStep ground{plan.schema(s), {}};
-    const std::span<const bb::VarId> args = plan.args(s);
-    for (std::size_t q = 0; q < args.size(); ++q) {
-      if (const std::optional<bb::ObjectId> value = bindings.value(args[q])) {
-        ground.binding.push_back(*value);
-        continue;
-      }
-      const bb::VarId root = bindings.find(args[q]);
-      if (const auto it = chosen.find(root); it != chosen.end()) {
-        ground.binding.push_back(it->second);
-        continue;
-      }
-      std::optional<bb::ObjectId> pick;
-      if (s < hint.size() && q < hint[s].size() && bindings.can_denote(args[q], hint[s][q]) &&
-          !clashes(root, hint[s][q]))
-        pick = hint[s][q];
-      if (!pick)
-        for (const bb::ObjectId object : bindings.domain(args[q]))
-          if (!clashes(root, object)) {
-            pick = object;
-            break;
-          }
-      if (!pick) return std::nullopt;
-      chosen.emplace(root, *pick);
-      ground.binding.push_back(*pick);
-    }
-    out.ground.push_back(std::move(ground));
-  }
+  out.ground.resize(n);
   return out;
 }
+
+// Objects for the plan's variables, chosen as the replay reaches them
+// (SIPE's reinstantiation, which the paper likens to excising a range and
+// reducing prior at BEGIN): a class the bindings leave open takes the
+// object the guide gave it if that still serves, else the first object it
+// may denote that makes the step's literals it completes hold in the state
+// reached, else the first it may denote at all. Classes that must differ
+// are kept apart.
+class Grounder {
+ public:
+  Grounder(const bb::Plan& plan, const common::SearchSpace& space,
+           std::span<const std::vector<bb::ObjectId>> hint)
+      : plan_(plan), bindings_(plan.bindings()), space_(space), hint_(hint) {}
+
+  // The objects of step `s`'s arguments; its preconditions steer the
+  // choices when `state` is given. Nullopt when a class denotes nothing.
+  std::optional<std::vector<bb::ObjectId>> step(bb::StepId s, const std::uint64_t* state) {
+    const std::span<const bb::VarId> args = plan_.args(s);
+    std::vector<bb::ObjectId> out;
+    for (std::size_t q = 0; q < args.size(); ++q) {
+      const std::optional<bb::ObjectId> hint =
+          s < hint_.size() && q < hint_[s].size() ? std::optional(hint_[s][q]) : std::nullopt;
+      const std::optional<bb::ObjectId> object =
+          choose(args[q], hint, plan_.preconditions(s), state);
+      if (!object) return std::nullopt;
+      out.push_back(*object);
+    }
+    return out;
+  }
+
+  // END's goals, ground; the classes still open chosen to make them hold in
+  // `state` where they can.
+  std::optional<std::vector<common::GroundGoal>> goals(const std::uint64_t* state) {
+    const std::span<const bb::PlanLiteral> goals = plan_.preconditions(bb::kEndStep);
+    std::vector<common::GroundGoal> out;
+    for (const bb::PlanLiteral& goal : goals) {
+      common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
+      for (const bb::VarId arg : goal.args) {
+        const std::optional<bb::ObjectId> object = choose(arg, std::nullopt, goals, state);
+        if (!object) return std::nullopt;
+        ground.atom.args.push_back(*object);
+      }
+      out.push_back(std::move(ground));
+    }
+    return out;
+  }
+
+ private:
+  std::optional<bb::ObjectId> known(bb::VarId node) const {
+    if (const std::optional<bb::ObjectId> value = bindings_.value(node)) return value;
+    const auto it = chosen_.find(bindings_.find(node));
+    if (it == chosen_.end()) return std::nullopt;
+    return it->second;
+  }
+  bool clashes(bb::VarId root, bb::ObjectId object) const {
+    for (const auto& [other, value] : chosen_)
+      if (value == object && other != root && bindings_.separated(root, other)) return true;
+    return false;
+  }
+  // Whether every literal that `root` = `object` makes ground holds.
+  bool serves(bb::VarId root, bb::ObjectId object, std::span<const bb::PlanLiteral> literals,
+              const std::uint64_t* state) const {
+    bb::GroundAtom atom;
+    for (const bb::PlanLiteral& literal : literals) {
+      bool involved = false, ground = true;
+      atom.predicate = literal.predicate;
+      atom.args.clear();
+      for (const bb::VarId arg : literal.args) {
+        if (bindings_.find(arg) == root) {
+          involved = true;
+          atom.args.push_back(object);
+        } else if (const std::optional<bb::ObjectId> value = known(arg)) {
+          atom.args.push_back(*value);
+        } else {
+          ground = false;
+          break;
+        }
+      }
+      if (!involved || !ground) continue;
+      const std::optional<std::uint32_t> id = space_.atom(atom);
+      const bool holds = id && gs::holds(state, *id);
+      if (holds != literal.positive) return false;
+    }
+    return true;
+  }
+  std::optional<bb::ObjectId> choose(bb::VarId node, std::optional<bb::ObjectId> hint,
+                                     std::span<const bb::PlanLiteral> literals,
+                                     const std::uint64_t* state) {
+    if (const std::optional<bb::ObjectId> value = known(node)) return value;
+    const bb::VarId root = bindings_.find(node);
+    std::vector<bb::ObjectId> candidates;
+    if (hint && bindings_.can_denote(node, *hint) && !clashes(root, *hint))
+      candidates.push_back(*hint);
+    for (const bb::ObjectId object : bindings_.domain(node))
+      if (!clashes(root, object)) candidates.push_back(object);
+    if (candidates.empty()) return std::nullopt;
+    bb::ObjectId pick = candidates.front();
+    if (state != nullptr)
+      for (const bb::ObjectId object : candidates)
+        if (serves(root, object, literals, state)) {
+          pick = object;
+          break;
+        }
+    chosen_.emplace(root, pick);
+    return pick;
+  }
+
+  const bb::Plan& plan_;
+  const bb::Codesignation& bindings_;
+  const common::SearchSpace& space_;
+  std::span<const std::vector<bb::ObjectId>> hint_;
+  std::unordered_map<bb::VarId, bb::ObjectId> chosen_;  // class root -> object
+};
 
 // Bitset helpers over ground::State.
 bool contains_all(const gs::State& state, const gs::State& atoms) {
@@ -214,6 +287,29 @@ AdaptedSequence map_onto(const Remaining& remaining, std::vector<GroundStep> fre
 
 }  // namespace
 
+std::vector<bb::GroundAtom> atoms_to_expect(const bb::Plan& plan) {
+  std::vector<bb::GroundAtom> atoms;
+  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+    if (plan.cwd_fact_alive(fact)) atoms.push_back(plan.cwd_fact(fact));
+  const bb::Codesignation& bindings = plan.bindings();
+  for (bb::StepId s = 2; s < plan.step_count(); ++s) {
+    if (!plan.alive(s) || plan.kind(s) != bb::StepKind::kPrimitive ||
+        plan.state(s) != bb::StepState::kExecuting)
+      continue;
+    for (const bb::PlanLiteral& effect : plan.effects(s)) {
+      if (!effect.positive) continue;
+      bb::GroundAtom atom{effect.predicate, {}};
+      for (const bb::VarId arg : effect.args) {
+        const std::optional<bb::ObjectId> value = bindings.value(arg);
+        if (!value) break;
+        atom.args.push_back(*value);
+      }
+      if (atom.args.size() == effect.args.size()) atoms.push_back(std::move(atom));
+    }
+  }
+  return atoms;
+}
+
 std::optional<std::vector<common::GroundGoal>> ground_goals(const bb::Plan& plan) {
   std::vector<common::GroundGoal> goals;
   const bb::Codesignation& bindings = plan.bindings();
@@ -234,11 +330,32 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
                                           std::span<const std::int64_t> order_hint,
                                           const AdaptationLimits& limits) {
   if (plan.problem().has_htn) return std::nullopt;
-  const std::optional<std::vector<common::GroundGoal>> goals = ground_goals(plan);
-  if (!goals) return std::nullopt;
-  std::optional<Remaining> remaining = remaining_steps(plan, hint, order_hint);
+  std::optional<Remaining> remaining = remaining_steps(plan, order_hint);
   if (!remaining) return std::nullopt;
   const gs::GroundTask& task = space.ground();
+  std::vector<bb::GroundAtom> cwd;
+  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
+    if (plan.cwd_fact_alive(fact)) cwd.push_back(plan.cwd_fact(fact));
+  const gs::State start = space.state(cwd);
+
+  // The grounding, as a first replay meets the steps: executing ones apply
+  // whatever holds, the others where they can.
+  const std::size_t n = remaining->steps.size();
+  std::vector<std::optional<std::uint32_t>> actions(n);
+  Grounder grounder(plan, space, hint);
+  gs::State state = start;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool executing = i < remaining->executing;
+    std::optional<std::vector<bb::ObjectId>> binding =
+        grounder.step(remaining->steps[i], executing ? nullptr : state.data());
+    if (!binding) return std::nullopt;
+    remaining->ground[i] = GroundStep{plan.schema(remaining->steps[i]), std::move(*binding)};
+    actions[i] = space.action(remaining->ground[i].action, remaining->ground[i].binding);
+    if (actions[i] && (executing || gs::applicable(task, *actions[i], state.data())))
+      gs::apply(task, *actions[i], state.data());
+  }
+  const std::optional<std::vector<common::GroundGoal>> goals = grounder.goals(state.data());
+  if (!goals) return std::nullopt;
   std::vector<std::uint32_t> positive, negative;
   for (const common::GroundGoal& goal : *goals) {
     const std::optional<std::uint32_t> atom = space.atom(goal.atom);
@@ -250,16 +367,8 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
   }
   const gs::Goals end_goals = gs::make_goals(task, std::move(positive), std::move(negative));
 
-  const std::size_t n = remaining->steps.size();
-  std::vector<std::optional<std::uint32_t>> actions(n);
-  for (std::size_t i = 0; i < n; ++i)
-    actions[i] = space.action(remaining->ground[i].action, remaining->ground[i].binding);
   const Regression need = regress(task, actions, end_goals);
-
-  std::vector<bb::GroundAtom> cwd;
-  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
-    if (plan.cwd_fact_alive(fact)) cwd.push_back(plan.cwd_fact(fact));
-  gs::State state = space.state(cwd);
+  state = start;
 
   AdaptedSequence out;
   const auto keep = [&](std::size_t i) {
@@ -275,7 +384,13 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
   }
   const gs::State expected = state;  // what the world will be once they end
   std::vector<bool> dropped(n, false);
+  // The state before each step the replay reaches, and how many steps it
+  // keeps before it: where a bridge may go in.
+  std::vector<gs::State> before;
+  std::vector<std::size_t> kept_before;
   for (; i < n; ++i) {
+    before.push_back(state);
+    kept_before.push_back(out.steps.size());
     if (need.satisfied(i + 1, state)) {  // the rest needs nothing this step does
       dropped[i] = true;
       continue;
@@ -286,6 +401,7 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
   }
   const auto finish = [&](AdaptedSequence::Repair repair) {
     out.repair = repair;
+    out.goals = *goals;
     for (std::size_t k = 0; k < n; ++k)
       if (dropped[k]) out.dropped.push_back(remaining->steps[k]);
     std::sort(out.dropped.begin(), out.dropped.end());
@@ -295,49 +411,80 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
   if (i == n && gs::is_goal(end_goals, state.data()))
     return finish(any_dropped ? AdaptedSequence::Repair::kDropped : AdaptedSequence::Repair::kNone);
 
-  // Step k = i no longer applies (or the goals fail at the end): replace a
-  // window [k, j) by a bridge into the suffix from j.
+  // Step k = i no longer applies (or the goals fail at the end). A window
+  // [begin, end) of the old steps is replaced by a bridge from the state
+  // before `begin` into the weakest precondition of the suffix from `end`:
+  // begin < k puts the bridge in earlier (the steps from there on are
+  // replayed after it), end > k drops steps the bridge makes unnecessary.
   const std::size_t k = i;
+  before.push_back(state);
+  kept_before.push_back(out.steps.size());
+  const std::size_t first = remaining->executing;  // `before` is indexed from here
   struct Window {
-    std::size_t end = 0;
+    std::size_t begin = 0, end = 0;
     std::vector<std::uint32_t> bridge;
   };
-  std::optional<Window> best;
-  const auto cost = [&](const Window& w) { return w.bridge.size() + (n - w.end); };
-  const auto consider = [&](Window w) {
-    if (!best || cost(w) < cost(*best)) best = std::move(w);
+  const auto state_before = [&](std::size_t at) -> const gs::State& { return before[at - first]; };
+  const auto cost_of = [&](std::size_t begin, std::size_t end, std::size_t bridge) {
+    return kept_before[begin - first] + bridge + (n - end);
   };
-  // Windows the world closed already: the suffix from j holds as it is.
-  for (std::size_t j = n + 1; j-- > k + 1;)
-    if (need.satisfied(j, state)) {
-      consider(Window{j, {}});
+  std::optional<Window> best;
+  const auto consider = [&](Window w) {
+    if (!best || cost_of(w.begin, w.end, w.bridge.size()) <
+                     cost_of(best->begin, best->end, best->bridge.size()))
+      best = std::move(w);
+  };
+  // Windows the world closed already: the suffix from `end` holds as it is.
+  for (std::size_t end = n + 1; end-- > k + 1;)
+    if (need.satisfied(end, state)) {
+      consider(Window{k, end, {}});
       break;
     }
+  // The candidates, by their estimated cost (h_FF of the bridge), cheapest
+  // first; searched until the best found costs no more than the next
+  // estimate, at most a few.
+  struct Candidate {
+    std::size_t estimate, begin, end;
+  };
+  std::vector<Candidate> candidates;
+  const std::size_t earliest = k - std::min(k - first, limits.extra_windows);
+  const std::size_t latest = std::min(n, k + limits.extra_windows);
+  const auto add_candidate = [&](std::size_t begin, std::size_t end) {
+    if (!need.valid[end]) return;
+    const std::uint64_t h = space.estimate(state_before(begin), need.goals(task, end));
+    if (h != gs::FfHeuristic::kInfinite)
+      candidates.push_back({cost_of(begin, end, static_cast<std::size_t>(h)), begin, end});
+  };
+  for (std::size_t begin = earliest; begin <= k; ++begin) add_candidate(begin, begin);
+  for (std::size_t end = k + 1; end <= latest; ++end) add_candidate(k, end);
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.estimate < b.estimate; });
   common::ForwardSearchLimits bridge_limits = limits.replan;
   bridge_limits.max_expansions = limits.bridge_expansions;
-  bridge_limits.improvement_expansions = 0;
-  const std::size_t last_window = std::min(n, k + limits.extra_windows);
-  for (std::size_t j = k; j <= last_window; ++j) {
-    if (!need.valid[j]) continue;
-    if (best && cost(*best) <= n - j) break;  // no bridge can beat it
-    const gs::Goals goals = need.goals(task, j);
-    if (best) {
-      const std::uint64_t h = space.estimate(state, goals);
-      if (h == gs::FfHeuristic::kInfinite || h + (n - j) >= cost(*best)) continue;
-    }
-    if (std::optional<std::vector<std::uint32_t>> bridge =
-            space.bridge(state, goals, bridge_limits))
-      consider(Window{j, std::move(*bridge)});
+  bridge_limits.improvement_expansions = limits.bridge_expansions;
+  std::size_t searches = 0;
+  for (const Candidate& candidate : candidates) {
+    if (best && cost_of(best->begin, best->end, best->bridge.size()) <= candidate.estimate) break;
+    if (searches++ > limits.extra_windows) break;
+    if (std::optional<std::vector<std::uint32_t>> bridge = space.bridge(
+            state_before(candidate.begin), need.goals(task, candidate.end), bridge_limits))
+      consider(Window{candidate.begin, candidate.end, std::move(*bridge)});
   }
   if (best) {
-    for (std::size_t d = k; d < best->end; ++d) dropped[d] = true;
+    // The steps kept before the window stay; those from its beginning on
+    // were replayed past it and come again after the bridge.
+    out.steps.resize(kept_before[best->begin - first]);
+    out.plan_steps.resize(out.steps.size());
+    for (std::size_t d = best->begin; d < n; ++d) dropped[d] = false;
+    for (std::size_t d = best->begin; d < best->end; ++d) dropped[d] = true;
     for (const std::uint32_t a : best->bridge) {
       out.steps.push_back(space.step(a));
       out.plan_steps.push_back(bb::kNoStep);
     }
     out.bridge_length = best->bridge.size();
     for (std::size_t j = best->end; j < n; ++j) keep(j);
-    return finish(AdaptedSequence::Repair::kBridged);
+    return finish(best->bridge.empty() ? AdaptedSequence::Repair::kDropped
+                                       : AdaptedSequence::Repair::kBridged);
   }
   // No short bridge: plan the rest again after the steps that still apply
   // (towards END's goals as the plan binds them, which for a goal with
@@ -366,7 +513,9 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
   // which the steps to come are mapped where they agree.
   common::ForwardSearchResult fresh = space.plan(expected, limits.replan);
   if (fresh.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
-  return map_onto(*remaining, std::move(fresh.plan));
+  AdaptedSequence mapped = map_onto(*remaining, std::move(fresh.plan));
+  mapped.goals = *goals;
+  return mapped;
 }
 
 }  // namespace ipem::plugins::best_first

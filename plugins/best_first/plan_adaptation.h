@@ -48,6 +48,9 @@ struct AdaptedSequence {
   std::vector<blackboard::StepId> plan_steps;
   // The plan's steps still to come that the sequence leaves out, ascending.
   std::vector<blackboard::StepId> dropped;
+  // END's preconditions as the sequence reaches them (a goal with
+  // variables takes the objects the replay chose), in END's order.
+  std::vector<common::GroundGoal> goals;
   // How the old sequence was mended.
   enum class Repair : std::uint8_t {
     kNone,       // it still applies and reaches the goals as it is
@@ -78,6 +81,10 @@ std::optional<AdaptedSequence> adapt_plan(const blackboard::Plan& plan, common::
                                           std::span<const std::vector<blackboard::ObjectId>> hint,
                                           std::span<const std::int64_t> order_hint,
                                           const AdaptationLimits& limits);
+
+// What a search space for adapting `plan` must be grounded from: the CWD's
+// atoms and the atoms its executing steps are still expected to add.
+std::vector<blackboard::GroundAtom> atoms_to_expect(const blackboard::Plan& plan);
 
 // The ground goals of the plan (END's preconditions under its bindings);
 // nullopt when an argument of END is not bound.

@@ -38,7 +38,8 @@ PlanGuide::PlanGuide(const bb::Plan& plan, AdaptedSequence adapted)
     : sequence_(std::move(adapted.steps)),
       adapted_(true),
       repair_(adapted.repair),
-      dropped_(std::move(adapted.dropped)) {
+      dropped_(std::move(adapted.dropped)),
+      adapted_goals_(std::move(adapted.goals)) {
   kept_.assign(sequence_.size() + 2, bb::kNoStep);
   kept_position_.assign(plan.step_count(), -1);
   for (std::size_t i = 0; i < adapted.plan_steps.size(); ++i) {
@@ -129,7 +130,10 @@ void PlanGuide::compute_achievers(const bb::Plan& plan) {
       }
   }
   // END's preconditions are the goals, in the order the plan lists them.
-  if (goal_binding_.empty()) {
+  if (!adapted_goals_.empty()) {
+    for (const common::GroundGoal& goal : adapted_goals_)
+      achievers_.push_back(achiever_of(goal.atom, goal.positive, last_adder, last_deleter));
+  } else if (goal_binding_.empty()) {
     const bb::Codesignation& bindings = plan.bindings();
     for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
       atom.predicate = goal.predicate;
@@ -241,6 +245,15 @@ PlanGuide::Match PlanGuide::match_adapted(const bb::Plan& plan) const {
   Match result;
   const std::size_t n = sequence_.size();
   const bb::Domain& domain = plan.domain();
+  // END stands for the goals as the sequence reaches them.
+  const std::span<const bb::PlanLiteral> goals = plan.preconditions(bb::kEndStep);
+  if (!adapted_goals_.empty()) {
+    if (adapted_goals_.size() != goals.size()) return Match{};
+    for (std::size_t g = 0; g < goals.size(); ++g)
+      for (std::size_t q = 0; q < goals[g].args.size(); ++q)
+        if (!plan.bindings().can_denote(goals[g].args[q], adapted_goals_[g].atom.args[q]))
+          return Match{};
+  }
   guide_step_used_.assign(n + 2, false);
   std::vector<bb::StepId>& mapped = worklist_;
   mapped.clear();

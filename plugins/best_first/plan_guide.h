@@ -145,11 +145,12 @@ class PlanGuide {
   bool hierarchical_ = false;
   bool adapted_ = false;
   AdaptedSequence::Repair repair_ = AdaptedSequence::Repair::kNone;
-  std::vector<bool> needed_step_;                 // per guide step incl. BEGIN and END
-  std::vector<blackboard::StepId> kept_;          // adapted: per guide step, the plan step it keeps
-  std::vector<blackboard::StepId> dropped_;       // adapted: ascending
-  std::vector<std::int64_t> kept_position_;       // adapted: per plan step id, its guide step or -1
-  std::vector<common::DecompositionNode> nodes_;  // HTN only
+  std::vector<bool> needed_step_;            // per guide step incl. BEGIN and END
+  std::vector<blackboard::StepId> kept_;     // adapted: per guide step, the plan step it keeps
+  std::vector<blackboard::StepId> dropped_;  // adapted: ascending
+  std::vector<std::int64_t> kept_position_;  // adapted: per plan step id, its guide step or -1
+  std::vector<common::GroundGoal> adapted_goals_;  // adapted: END's preconditions, ground
+  std::vector<common::DecompositionNode> nodes_;   // HTN only
   std::vector<std::uint32_t> roots_;
   // match's working memory (the strategy calls from one thread).
   mutable std::vector<std::int64_t> index_of_step_;

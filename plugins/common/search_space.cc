@@ -109,10 +109,9 @@ ForwardSearchResult SearchSpace::plan(const ground::State& start,
 std::optional<std::vector<std::uint32_t>> SearchSpace::bridge(const ground::State& start,
                                                               const ground::Goals& goals,
                                                               const ForwardSearchLimits& limits) {
-  ground::Pass found =
-      ground::search_pass(ground_, heuristic_, start, goals, 0, limits.max_expansions, 0, limits);
+  ground::Pass found = ground::plan_with_improvements(ground_, heuristic_, start, goals, limits);
   if (found.outcome != ForwardSearchResult::Outcome::kFound) return std::nullopt;
-  return ground::eliminate_actions(ground_, start, goals, std::move(found.actions));
+  return std::move(found.actions);
 }
 
 std::uint64_t SearchSpace::estimate(const ground::State& state, const ground::Goals& goals) {

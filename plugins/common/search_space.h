@@ -67,7 +67,8 @@ class SearchSpace {
   // A plan from `start` to the task's goals, as forward_search finds it.
   ForwardSearchResult plan(const ground::State& start, const ForwardSearchLimits& limits);
   // A short sequence from `start` to `goals` (greedy search on h_FF with
-  // helpful actions, no improvement passes), or nullopt within `limits`.
+  // helpful actions, then improvement passes within
+  // limits.improvement_expansions), or nullopt within `limits`.
   std::optional<std::vector<std::uint32_t>> bridge(const ground::State& start,
                                                    const ground::Goals& goals,
                                                    const ForwardSearchLimits& limits);

@@ -17,12 +17,15 @@ ipem_add_test(plugins_tests
     excise_timed_out_test.cc
     extend_range_test.cc
     excise_redundant_test.cc
+    retract_range_test.cc
+    plan_adaptation_test.cc
     modules_test.cc
   LIBS
     ipem_plugin_reduce_static ipem_plugin_linearize_static ipem_plugin_expand_static
     ipem_plugin_best_first_static
     ipem_plugin_excise_range_static ipem_plugin_execute_static ipem_plugin_excise_timed_out_static
     ipem_plugin_extend_range_static ipem_plugin_excise_redundant_static
+    ipem_plugin_retract_range_static
     ipem_knowledge_sources ipem_pddl ipem_solution)
 # modules_test.cc loads the real knowledge-source modules.
 add_dependencies(plugins_tests ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand

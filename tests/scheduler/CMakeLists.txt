@@ -8,7 +8,7 @@ target_compile_definitions(scheduler_tests PRIVATE
   IPEM_TEST_PLUGIN_ROOT="${PROJECT_BINARY_DIR}/tests/knowledge_sources/plugins")
 
 ipem_add_test(executive_tests
-  SOURCES executive_test.cc commitment_test.cc
+  SOURCES executive_test.cc commitment_test.cc rebase_test.cc
   LIBS ipem_executive ipem_scenario ipem_builtin_plugins ipem_plugin_reduce_static ipem_plugin_linearize_static
        ipem_plugin_expand_static ipem_plugin_excise_range_static ipem_plugin_execute_static
        ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static

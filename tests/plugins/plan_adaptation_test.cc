@@ -1,0 +1,190 @@
+// Plan adaptation (plugins/best_first/plan_adaptation.h) and the guide it
+// makes (plan_guide.h, adapted guides) on the one-arm blocks world: the
+// plan's own steps replayed from the changed world, mended by a bridge, the
+// steps the world made unnecessary dropped, executing steps kept in front.
+
+#include "plugins/best_first/plan_adaptation.h"
+
+#include <gtest/gtest.h>
+
+#include "plugins/best_first/plan_guide.h"
+#include "tests/plugins/execution_test_support.h"
+
+namespace ipem::plugins::testing {
+namespace {
+
+using best_first::AdaptationLimits;
+using best_first::AdaptedSequence;
+using best_first::PlanGuide;
+
+// pick-up a (s2), stack a b (s3), linked as retract_range_test.cc links
+// them: r0-r2 from BEGIN to s2, r3 holding a, r4 clear b, r5 on a b to END.
+class AdaptArm : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const bb::VarId a = object(task_, "a"), b = object(task_, "b");
+    pick_ = *plan_.add_primitive_step(action(task_, "pick-up"), std::vector<bb::VarId>{a});
+    stack_ = *plan_.add_primitive_step(action(task_, "stack"), std::vector<bb::VarId>{a, b});
+    link_to_world(plan_, pick_);
+    ASSERT_TRUE(plan_.add_range(pick_, 0, stack_, 0));
+    ASSERT_TRUE(plan_.add_range(bb::kBeginStep, fact(plan_, "clear", {"b"}), stack_, 1));
+    ASSERT_TRUE(plan_.add_range(stack_, 0, bb::kEndStep, 0));
+    ASSERT_TRUE(well_formed(plan_));
+  }
+
+  std::optional<AdaptedSequence> adapt() {
+    const std::vector<bb::GroundAtom> cwd = best_first::atoms_to_expect(plan_);
+    if (!space_ || !space_->covers(cwd)) {
+      const std::optional<std::vector<common::GroundGoal>> goals = best_first::ground_goals(plan_);
+      EXPECT_TRUE(goals);
+      space_ = common::SearchSpace::build(task_, cwd, *goals);
+      EXPECT_TRUE(space_);
+      if (!space_) return std::nullopt;
+    }
+    return best_first::adapt_plan(plan_, *space_, {}, {}, AdaptationLimits{});
+  }
+
+  common::GroundStep ground(const std::string& action_name, const std::vector<std::string>& args) {
+    common::GroundStep step{action(task_, action_name), {}};
+    for (const std::string& arg : args) step.binding.push_back(object(task_, arg));
+    return step;
+  }
+
+  void drop_c_on_a() {
+    world_removes(plan_, "on-table", {"c"});
+    world_removes(plan_, "clear", {"a"});
+    world_adds(plan_, "on", {"c", "a"});
+  }
+
+  bb::PlanningTask task_ = read_example("blocks-arm/domain.pddl", "blocks-arm/stack-two.pddl");
+  bb::Plan plan_{task_};
+  std::unique_ptr<common::SearchSpace> space_;
+  bb::StepId pick_ = 0;
+  bb::StepId stack_ = 0;
+};
+
+TEST_F(AdaptArm, AnUnchangedWorldKeepsThePlanAsItIs) {
+  const std::optional<AdaptedSequence> adapted = adapt();
+  ASSERT_TRUE(adapted);
+  EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kNone);
+  EXPECT_EQ(adapted->steps, (std::vector<common::GroundStep>{ground("pick-up", {"a"}),
+                                                             ground("stack", {"a", "b"})}));
+  EXPECT_EQ(adapted->plan_steps, (std::vector<bb::StepId>{pick_, stack_}));
+  EXPECT_TRUE(adapted->dropped.empty());
+  // The plan follows it with both steps, nothing to undo.
+  const PlanGuide guide(plan_, *adapted);
+  const PlanGuide::Match match = guide.match(plan_);
+  EXPECT_TRUE(match.follows);
+  EXPECT_EQ(match.matched, 2u);
+  EXPECT_EQ(match.to_undo, 0u);
+}
+
+TEST_F(AdaptArm, ABlockDroppedOnTheFirstBlockIsBridgedBeforeIt) {
+  drop_c_on_a();
+  const std::optional<AdaptedSequence> adapted = adapt();
+  ASSERT_TRUE(adapted);
+  EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kBridged);
+  EXPECT_EQ(adapted->bridge_length, 2u);
+  EXPECT_EQ(adapted->steps, (std::vector<common::GroundStep>{
+                                ground("unstack", {"c", "a"}), ground("put-down", {"c"}),
+                                ground("pick-up", {"a"}), ground("stack", {"a", "b"})}));
+  EXPECT_EQ(adapted->plan_steps,
+            (std::vector<bb::StepId>{bb::kNoStep, bb::kNoStep, pick_, stack_}));
+  EXPECT_TRUE(adapted->dropped.empty());
+
+  // The plan follows it as soon as the broken range is gone; pick-up a's
+  // arm-empty from BEGIN is an old range the guide gives put-down c: one
+  // retraction to do. A new unstack supplying clear a stands for the
+  // bridge's first step.
+  const PlanGuide guide(plan_, *adapted);
+  ASSERT_TRUE(plan_.remove_range(0));
+  PlanGuide::Match match = guide.match(plan_);
+  EXPECT_TRUE(match.follows);
+  EXPECT_EQ(match.to_undo, 1u);
+  EXPECT_FALSE(guide.old_range_agrees(plan_, 2));  // arm-empty to pick-up a
+  EXPECT_TRUE(guide.old_range_agrees(plan_, 3));   // holding a to stack a b
+  const bb::StepId unstack = *plan_.add_primitive_step(action(task_, "unstack"));
+  ASSERT_TRUE(plan_.add_range(unstack, 1, pick_, 0));
+  match = guide.match(plan_);
+  EXPECT_TRUE(match.follows);
+  EXPECT_EQ(match.matched, 3u);
+  EXPECT_EQ(guide.position_of(unstack), 1);
+  // unstack's own arm-empty from BEGIN is what the guide says.
+  ASSERT_TRUE(plan_.add_range(bb::kBeginStep, fact(plan_, "arm-empty", {}), unstack, 2));
+  EXPECT_TRUE(guide.match(plan_).follows);
+  // The old range to pick-up a taken back and made again from BEGIN is a
+  // range of the new world the guide does not have: the plan leaves it.
+  ASSERT_TRUE(plan_.remove_range(2));
+  EXPECT_EQ(guide.match(plan_).to_undo, 0u);
+  ASSERT_TRUE(plan_.add_range(bb::kBeginStep, fact(plan_, "arm-empty", {}), pick_, 2));
+  EXPECT_FALSE(guide.match(plan_).follows);
+}
+
+TEST_F(AdaptArm, WhatTheWorldDidIsDroppedFromThePlan) {
+  // Someone put a on b: nothing is left to do.
+  world_removes(plan_, "on-table", {"a"});
+  world_removes(plan_, "clear", {"b"});
+  world_adds(plan_, "on", {"a", "b"});
+  const std::optional<AdaptedSequence> adapted = adapt();
+  ASSERT_TRUE(adapted);
+  EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kDropped);
+  EXPECT_TRUE(adapted->steps.empty());
+  EXPECT_EQ(adapted->dropped, (std::vector<bb::StepId>{pick_, stack_}));
+  // Both steps still in the plan are work to undo (two excisions), and
+  // END's range from stack a b is an old range the guide gives BEGIN.
+  const PlanGuide guide(plan_, *adapted);
+  EXPECT_TRUE(guide.drops(pick_));
+  const PlanGuide::Match match = guide.match(plan_);
+  EXPECT_TRUE(match.follows);
+  EXPECT_EQ(match.to_undo, 3u);
+}
+
+TEST_F(AdaptArm, ExecutingStepsComeFirstWhateverHoldsOfTheirPreconditions) {
+  ASSERT_TRUE(plan_.remove_range(0));
+  ASSERT_TRUE(plan_.remove_range(1));
+  ASSERT_TRUE(plan_.remove_range(2));
+  ASSERT_TRUE(plan_.set_step_state(pick_, bb::StepState::kExecuting));
+  // The arm is lifting a: the world already shows part of it.
+  world_removes(plan_, "on-table", {"a"});
+  world_removes(plan_, "arm-empty", {});
+  const std::optional<AdaptedSequence> adapted = adapt();
+  ASSERT_TRUE(adapted);
+  EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kNone);
+  EXPECT_EQ(adapted->plan_steps, (std::vector<bb::StepId>{pick_, stack_}));
+}
+
+TEST_F(AdaptArm, AStepThatCanNeverApplyAgainIsReplacedAndDropped) {
+  // b was put on a: pick-up a needs a cleared first, and stack a b then
+  // needs b off a and back: the old steps stay in another order.
+  world_removes(plan_, "on-table", {"b"});
+  world_removes(plan_, "clear", {"a"});
+  world_adds(plan_, "on", {"b", "a"});
+  const std::optional<AdaptedSequence> adapted = adapt();
+  ASSERT_TRUE(adapted);
+  EXPECT_NE(adapted->repair, AdaptedSequence::Repair::kNone);
+  // Whatever it chose, the sequence reaches the goal from the new state.
+  std::vector<bb::GroundAtom> cwd;
+  for (bb::CwdFactId f = 0; f < plan_.cwd_slot_count(); ++f)
+    if (plan_.cwd_fact_alive(f)) cwd.push_back(plan_.cwd_fact(f));
+  common::ground::State state = space_->state(cwd);
+  for (const common::GroundStep& step : adapted->steps) {
+    const std::optional<std::uint32_t> a = space_->action(step.action, step.binding);
+    ASSERT_TRUE(a);
+    ASSERT_TRUE(common::ground::applicable(space_->ground(), *a, state.data()));
+    common::ground::apply(space_->ground(), *a, state.data());
+  }
+  EXPECT_TRUE(common::ground::is_goal(space_->goals(), state.data()));
+}
+
+TEST(AdaptHierarchical, AnHtnPlanIsNotAdapted) {
+  const bb::PlanningTask task =
+      read_example("transport/domain.hddl", "transport/two-packages.hddl");
+  bb::Plan plan(task);
+  std::vector<bb::GroundAtom> cwd(task.problem.init.begin(), task.problem.init.end());
+  std::unique_ptr<common::SearchSpace> space = common::SearchSpace::build(task, cwd, {});
+  ASSERT_TRUE(space);
+  EXPECT_FALSE(best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{}));
+}
+
+}  // namespace
+}  // namespace ipem::plugins::testing

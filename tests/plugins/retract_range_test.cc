@@ -1,0 +1,193 @@
+// retract-range (plugins/retract_range) on the one-arm blocks world: a
+// block dropped on the block the plan picks up first needs a bridge before
+// the first step, and the first step's `arm-empty` range from BEGIN leaves
+// it no room; only taking that range back does.
+
+#include "plugins/retract_range/retract_range.h"
+
+#include <gtest/gtest.h>
+
+#include "plugins/common/flaw_classes.h"
+#include "tests/plugins/execution_test_support.h"
+
+namespace ipem::plugins::testing {
+namespace {
+
+using retract_range::kKeep;
+using retract_range::kProducerUnsupported;
+using retract_range::kRetract;
+using retract_range::kThreatened;
+
+std::unique_ptr<ks::KnowledgeSource> make_retract_range(
+    const std::vector<std::string>& settings = {}) {
+  return make_source(retract_range::retract_range_info(), retract_range::retract_range_factory(),
+                     settings);
+}
+
+ks::Flaw contested(bb::StepId consumer, std::uint32_t precondition, bb::RangeId range,
+                   std::uint32_t reason) {
+  return ks::Flaw{0, {consumer, precondition, range, reason}};
+}
+
+// pick-up a (s2), stack a b (s3), every precondition linked: s2's clear a
+// (r0), on-table a (r1), arm-empty (r2) from BEGIN; s3's holding a (r3)
+// from s2 and clear b (r4) from BEGIN; END's on a b (r5) from s3.
+class RetractRangeArm : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const bb::VarId a = object(task_, "a"), b = object(task_, "b");
+    pick_ = *plan_.add_primitive_step(action(task_, "pick-up"), std::vector<bb::VarId>{a});
+    stack_ = *plan_.add_primitive_step(action(task_, "stack"), std::vector<bb::VarId>{a, b});
+    ASSERT_EQ(link_to_world(plan_, pick_), (std::vector<bb::RangeId>{0, 1, 2}));
+    ASSERT_TRUE(plan_.add_range(pick_, 0, stack_, 0));  // holding a: r3
+    ASSERT_TRUE(plan_.add_range(bb::kBeginStep, fact(plan_, "clear", {"b"}), stack_, 1));  // r4
+    ASSERT_TRUE(plan_.add_range(stack_, 0, bb::kEndStep, 0));                              // r5
+    ASSERT_TRUE(well_formed(plan_));
+  }
+
+  // The baby drops c on a; the range the world broke is excised, as
+  // excise-range does.
+  void drop_c_on_a() {
+    world_removes(plan_, "on-table", {"c"});
+    world_removes(plan_, "clear", {"a"});
+    world_adds(plan_, "on", {"c", "a"});
+    ASSERT_TRUE(plan_.range_unsupported(0));
+    ASSERT_TRUE(plan_.remove_range(0));
+  }
+
+  // The bridge's first step: unstack c a, supplying s2's clear a, its own
+  // preconditions from BEGIN.
+  bb::StepId add_unstack() {
+    const bb::VarId c = object(task_, "c"), a = object(task_, "a");
+    const bb::StepId unstack =
+        *plan_.add_primitive_step(action(task_, "unstack"), std::vector<bb::VarId>{c, a});
+    EXPECT_TRUE(plan_.add_range(unstack, 1, pick_, 0));  // its effect clear a
+    link_to_world(plan_, unstack);
+    return unstack;
+  }
+
+  bb::PlanningTask task_ = read_example("blocks-arm/domain.pddl", "blocks-arm/stack-two.pddl");
+  bb::Plan plan_{task_};
+  std::unique_ptr<ks::KnowledgeSource> retract_ = make_retract_range();
+  bb::StepId pick_ = 0;
+  bb::StepId stack_ = 0;
+};
+
+TEST_F(RetractRangeArm, InfoDeclaresTheFlawClassFixesAndOption) {
+  const ks::KnowledgeSourceInfo& info = retract_->info();
+  EXPECT_EQ(info.name, "retract-range");
+  EXPECT_EQ(info.flaw_class, common::kContestedRange);
+  EXPECT_EQ(info.fix_kinds, (std::vector<std::string>{"keep", "retract"}));
+  ASSERT_EQ(info.options.size(), 1u);
+  EXPECT_EQ(info.options[0].name, "codesignation");
+  EXPECT_TRUE(common::is_execution_class(info.flaw_class));
+  EXPECT_FALSE(info.may_report_dead_ends);
+}
+
+TEST_F(RetractRangeArm, APlanTheWorldNeverChangedHasNothingContested) {
+  // A threat the planner made alone (pick-up c takes arm-empty too) is
+  // linearize's business.
+  const bb::StepId pick_c = *plan_.add_primitive_step(action(task_, "pick-up"),
+                                                      std::vector<bb::VarId>{object(task_, "c")});
+  link_to_world(plan_, pick_c);
+  EXPECT_FALSE(detect_all(*make_linearize(), plan_).empty());
+  EXPECT_TRUE(detect_all(*retract_, plan_).empty());
+}
+
+TEST_F(RetractRangeArm, TheFirstStepsArmEmptyLeavesTheBridgeNoRoom) {
+  drop_c_on_a();
+  // Before the bridge: pick-up a lost its support (clear a), so what it
+  // produces is in question too.
+  EXPECT_EQ(detect_all(*retract_, plan_),
+            std::vector<ks::Flaw>{contested(stack_, 0, 3, kProducerUnsupported)});
+
+  const bb::StepId unstack = add_unstack();
+  ASSERT_TRUE(well_formed(plan_));
+  // unstack c a deletes arm-empty between BEGIN and pick-up a: linearize
+  // has no fix for it (it must come after BEGIN and before pick-up a) ...
+  const auto linearize = make_linearize();
+  std::vector<ks::Flaw> conflicts = detect_all(*linearize, plan_);
+  ASSERT_EQ(conflicts.size(), 1u);
+  EXPECT_EQ(conflicts[0].key[2], 2u);  // r2, arm-empty to pick-up a
+  EXPECT_TRUE(linearize->fixes(plan_, conflicts[0]).empty());
+  // ... and retract-range offers to keep the range or take it back.
+  const ks::Flaw arm_empty = contested(pick_, 2, 2, kThreatened);
+  ASSERT_EQ(detect_all(*retract_, plan_), std::vector<ks::Flaw>{arm_empty});
+  expect_split_detection_agrees(*retract_, plan_);
+  EXPECT_EQ(retract_->describe(plan_, arm_empty),
+            "contested range r2 arm-empty() from s0 to s2, made before the world changed, now "
+            "threatened");
+  const std::vector<ks::Fix> fixes = retract_->fixes(plan_, arm_empty);
+  ASSERT_EQ(summarize(fixes, 1), (FixSummary{{kKeep, 2}, {kRetract, 2}}));
+  EXPECT_TRUE(fixes[0].backtrackable);
+  EXPECT_TRUE(fixes[1].backtrackable);
+  EXPECT_LT(fixes[0].cost, fixes[1].cost);
+
+  // Retract: pick-up a's arm-empty is open again, for a put-down c to
+  // supply once the bridge has it.
+  apply_and_undo(*retract_, plan_, arm_empty, fixes[1], [&] {
+    EXPECT_FALSE(plan_.range_alive(2));
+    // pick-up a has lost its arm-empty: what it produces is in question
+    // until it gets it back.
+    EXPECT_EQ(detect_all(*retract_, plan_),
+              std::vector<ks::Flaw>{contested(stack_, 0, 3, kProducerUnsupported)});
+    EXPECT_TRUE(detect_all(*linearize, plan_).empty());
+    EXPECT_TRUE(contains(detect_all(*make_reduce(), plan_), flaw(pick_, 2)));
+    EXPECT_FALSE(retract_->apply(plan_, arm_empty, fixes[1]));  // spent
+  });
+  // Keep: the same range, made again as a range of the new world; the
+  // conflict stays for linearize, nothing is contested any more.
+  apply_and_undo(*retract_, plan_, arm_empty, fixes[0], [&] {
+    EXPECT_FALSE(plan_.range_alive(2));
+    std::vector<ks::Flaw> now = detect_all(*linearize, plan_);
+    ASSERT_EQ(now.size(), 1u);
+    const bb::Range& renewed = plan_.range(now[0].key[2]);
+    EXPECT_EQ(renewed.producer, bb::kBeginStep);
+    EXPECT_EQ(renewed.consumer, pick_);
+    EXPECT_EQ(renewed.precondition, 2u);
+    EXPECT_FALSE(plan_.made_before_world_change(now[0].key[2]));
+    EXPECT_TRUE(detect_all(*retract_, plan_).empty());
+  });
+  EXPECT_EQ(unstack, 4u);
+}
+
+TEST_F(RetractRangeArm, TheWorldsClockTurnsBackWithUndo) {
+  EXPECT_EQ(plan_.world_epoch(), 0u);
+  const std::size_t mark = plan_.mark();
+  drop_c_on_a();
+  EXPECT_EQ(plan_.world_epoch(), 3u);  // three CWD events
+  EXPECT_TRUE(plan_.made_before_world_change(3));
+  plan_.undo_to(mark);
+  EXPECT_EQ(plan_.world_epoch(), 0u);
+  EXPECT_FALSE(plan_.made_before_world_change(3));
+  // A step timing out is the world's doing too; starting one is not.
+  ASSERT_TRUE(plan_.set_step_state(pick_, bb::StepState::kExecuting));
+  EXPECT_EQ(plan_.world_epoch(), 0u);
+  ASSERT_TRUE(plan_.set_step_state(pick_, bb::StepState::kTimedOut));
+  EXPECT_EQ(plan_.world_epoch(), 1u);
+}
+
+TEST_F(RetractRangeArm, ARangeNoLongerContestedHasNoFixes) {
+  drop_c_on_a();
+  const ks::Flaw holding = contested(stack_, 0, 3, kProducerUnsupported);
+  ASSERT_EQ(detect_all(*retract_, plan_), std::vector<ks::Flaw>{holding});
+  // pick-up a gets its clear a back (from the bridge): nothing to dispute.
+  add_unstack();
+  EXPECT_TRUE(retract_->fixes(plan_, holding).empty());
+  EXPECT_FALSE(retract_->apply(plan_, holding, ks::Fix{kRetract, {3}, true, 1}));
+}
+
+TEST_F(RetractRangeArm, NecessaryCodesignationIgnoresPossibleClobbers) {
+  drop_c_on_a();
+  // unstack ?x a with ?x open: its arm-empty delete necessarily clobbers
+  // (arm-empty has no arguments), so both settings see the threat.
+  const bb::StepId unstack = *plan_.add_primitive_step(
+      action(task_, "unstack"), std::vector<bb::VarId>{bb::kFreshVariable, object(task_, "a")});
+  ASSERT_TRUE(plan_.add_range(unstack, 1, pick_, 0));
+  EXPECT_TRUE(contains(detect_all(*retract_, plan_), contested(pick_, 2, 2, kThreatened)));
+  const auto possible = make_retract_range({"codesignation=possible"});
+  EXPECT_TRUE(contains(detect_all(*possible, plan_), contested(pick_, 2, 2, kThreatened)));
+}
+
+}  // namespace
+}  // namespace ipem::plugins::testing
