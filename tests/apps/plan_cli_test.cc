@@ -27,7 +27,9 @@ const std::vector<Problem>& solvable_problems() {
       {"blocks/domain.pddl", "blocks/figure1.pddl", false},
       {"blocks/domain.pddl", "blocks/figure1-baby.pddl", false},
       {"transport/domain.hddl", "transport/two-packages.hddl", true},
-      {"blocks-arm/domain.pddl", "blocks-arm/sussman.pddl", false}};
+      {"blocks-arm/domain.pddl", "blocks-arm/sussman.pddl", false},
+      {"logistics/domain.pddl", "logistics/two-cities.pddl", false},
+      {"depot/domain.pddl", "depot/two-crates.pddl", false}};
   return problems;
 }
 
