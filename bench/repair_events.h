@@ -46,9 +46,9 @@ std::string event_names();  // "move, fail, hang, partial"
 // sim::Simulator with the benchmark's hand in it: a third party's change
 // (inject) or one fault on the n-th action started (arm_fault), and a stop
 // signal that ends the executive's run (failure()), for a time limit or
-// once the measurement is done. Everything else is the simulator's: default
-// durations (1) and time-outs (2), effects at the end of an action,
-// preconditions checked at its start.
+// once the measurement is done. Everything else is the simulator's, with
+// the settings it is given: effects at the end of an action, preconditions
+// checked at its start.
 class FaultyWorld final : public sim::Effector {
  public:
   // `on_event` is called when the event is handed to the executive: just
@@ -79,6 +79,8 @@ class FaultyWorld final : public sim::Effector {
   // landing (on b1 b2)"); empty before.
   const std::string& fault_text() const { return fault_text_; }
   std::uint64_t starts() const { return starts_; }
+  // Whether the action the fault hits has started.
+  bool fault_started() const { return target_ != 0; }
   // The true state, for the third party.
   const WorldState& state() const { return simulator_.world().atoms(); }
 

@@ -19,6 +19,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -38,7 +39,7 @@ namespace bench = ipem::bench;
 constexpr const char* kUsage =
     "usage: repair_latency [--families arm,places,logistics,depot] [--sizes 5,10,20,30,50]\n"
     "                      [--seeds K] [--first-seed S] [--events move,fail,hang,partial]\n"
-    "                      [--effectors N,...] [--time-limit SECONDS]\n"
+    "                      [--effectors N,...] [--max-started N] [--time-limit SECONDS]\n"
     "                      [--strategies best-first,best-first/serendipity=true,ipem]\n"
     "                      [--ipem-max-size N] [--threads T] [--write-problems DIR]\n";
 
@@ -51,7 +52,10 @@ struct Options {
   std::vector<bench::EventKind> events{bench::all_event_kinds().begin(),
                                        bench::all_event_kinds().end()};
   std::vector<int> effectors;  // empty: each family's own
-  double time_limit = 60;      // seconds, per phase
+  // At most this many actions started before the event (default: up to
+  // half the initial plan's).
+  std::optional<int> max_started;
+  double time_limit = 60;  // seconds, per phase
   std::vector<std::string> strategies = {"best-first"};
   // The paper's depth-first strategy is run only up to this size: past it
   // every phase would just burn the time limit.
@@ -134,6 +138,8 @@ Options parse_options(int argc, char** argv, const bench::Planners& planners) {
       if (options.events.empty()) usage_error("--events wants at least one event kind");
     } else if (arg == "--effectors") {
       options.effectors = to_ints(value, arg, 1, 64);
+    } else if (arg == "--max-started") {
+      options.max_started = to_int(value, arg, 0);
     } else if (arg == "--time-limit") {
       // Seconds, at most a day: the phases' deadlines are clock points.
       std::size_t used = 0;
@@ -189,8 +195,8 @@ int main(int argc, char** argv) {
   try {
     const bench::Planners planners;
     const Options options = parse_options(argc, argv, planners);
-    const bench::MeasureOptions measure{options.time_limit, options.threads,
-                                        options.write_problems};
+    const bench::MeasureOptions measure{options.time_limit, options.threads, options.write_problems,
+                                        options.max_started};
     std::cout << "repair_latency: " << options.seeds << " seeds from " << options.first_seed
               << ", time limit " << options.time_limit << " s per phase, detection threads "
               << options.threads << ", ipem strategy up to size " << options.ipem_max_size

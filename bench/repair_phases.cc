@@ -147,12 +147,13 @@ class ExecutedRun {
       : config_(config),
         task_(task),
         limit_(std::chrono::duration_cast<Clock::duration>(Seconds(options.time_limit))),
+        max_started_(options.max_started),
         started_(started),
         run_(run),
         random_(static_cast<std::uint32_t>(config.seed * 104729 + config.size * 131 +
                                            config.effectors * 17 + static_cast<int>(config.event))),
         assembly_(planners.assemble(config.strategy)),
-        world_(task, settings(config), [this] { on_event_delivered(); }) {
+        world_(task, settings(config, task), [this] { on_event_delivered(); }) {
     deadline_ = started + limit_;
     world_.stop_at(deadline_, "time limit");
     sch::ExecutiveOptions executive;
@@ -166,8 +167,12 @@ class ExecutedRun {
       after_cycle(plan, cycle);
     };
     executive.on_event = [this](const sch::TraceEvent& event) {
-      if (stage_ == Stage::kRepair && event.kind == sch::TraceEvent::Kind::kRestarted)
-        afresh_ = true;
+      if (event.kind != sch::TraceEvent::Kind::kRestarted) return;
+      if (stage_ == Stage::kRepair) afresh_ = true;
+      // A fresh start while the faulty action runs: the new plan has no
+      // step for it, so its failure breaks nothing; there is no repair to
+      // time.
+      if (stage_ == Stage::kExecuting && world_.fault_started()) target_forgotten_ = true;
     };
     executive_ = std::make_unique<sch::Executive>(task_, assembly_.sources, assembly_.strategy,
                                                   world_, std::move(executive));
@@ -214,10 +219,18 @@ class ExecutedRun {
  private:
   enum class Stage : std::uint8_t { kInitial, kExecuting, kRepair, kDone };
 
-  static sim::SimulationSettings settings(const RunConfig& config) {
+  // Every action takes 1 and times out at 1.75, off the grid of whole
+  // durations: the time-out of a hung action never comes in the same
+  // instant as other actions' ends, so its repair is not mixed with the
+  // ordinary monitoring of those.
+  static sim::SimulationSettings settings(const RunConfig& config, const bb::PlanningTask& task) {
     sim::SimulationSettings settings;
     settings.effectors = static_cast<std::size_t>(config.effectors);
     settings.seed = static_cast<std::uint64_t>(config.seed);
+    for (bb::ActionId action = 0; action < task.domain.actions.size(); ++action) {
+      settings.actions[action].duration = 1.0;
+      settings.actions[action].timeout = 1.75;
+    }
     return settings;
   }
 
@@ -237,7 +250,9 @@ class ExecutedRun {
           stage_ = Stage::kDone;
           return;
         }
-        event_after_ = std::uniform_int_distribution<std::uint64_t>(0, actions / 2)(random_);
+        std::uint64_t latest = actions / 2;
+        if (max_started_) latest = std::min<std::uint64_t>(latest, *max_started_);
+        event_after_ = std::uniform_int_distribution<std::uint64_t>(0, latest)(random_);
         stage_ = Stage::kExecuting;
         execution_start_ = Clock::now();
         deadline_ = execution_start_ + limit_;
@@ -288,6 +303,12 @@ class ExecutedRun {
   // The event is about to reach the executive; its plan is still the one
   // the event will break.
   void on_event_delivered() {
+    if (target_forgotten_) {
+      run_.event =
+          "none (" + world_.fault_text() + ", but the executive had started afresh while it ran)";
+      world_.stop_at(std::nullopt, "no event");
+      return;
+    }
     stage_ = Stage::kRepair;
     run_.event_happened = true;
     if (config_.event != EventKind::kMove) run_.event = world_.fault_text();
@@ -308,6 +329,7 @@ class ExecutedRun {
   const RunConfig& config_;
   const bb::PlanningTask& task_;
   const Clock::duration limit_;
+  const std::optional<int> max_started_;
   const Clock::time_point started_;
   Run& run_;
   std::mt19937 random_;
@@ -321,6 +343,7 @@ class ExecutedRun {
   Clock::time_point execution_start_;
   std::uint64_t event_after_ = 0;  // actions started before the event
   bool injected_ = false;
+  bool target_forgotten_ = false;
   Clock::time_point event_time_;
   std::uint64_t event_cycle_ = 0;
   std::vector<std::pair<bb::StepId, std::uint32_t>> unexecuted_before_;  // (step, schema)

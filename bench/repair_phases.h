@@ -13,7 +13,8 @@
 //            finished actions' effects, times their steps out, commits the
 //            excisions the world caused, repairs what their observations
 //            break; the event comes after k actions started, k drawn from
-//            the seed between 0 and half the initial plan's actions;
+//            the seed between 0 and half the initial plan's actions (at
+//            most MeasureOptions::max_started);
 //   repair   from the event reaching the executive to the next plan with
 //            nothing left but executions, under the executive's own rules:
 //            the cycle budget (ExecutiveOptions::repair_cycles, unset: its
@@ -107,6 +108,9 @@ struct MeasureOptions {
   double time_limit = 60;  // seconds per phase
   int threads = 1;
   std::string write_problems;  // a folder, or empty
+  // The event comes once k actions have started, k drawn between 0 and
+  // half the initial plan's actions, and at most this many when set.
+  std::optional<int> max_started;
 };
 
 // One run. `domain_text` is the family's domain file.
