@@ -6,11 +6,14 @@
 # says what the columns mean.
 #
 # Usage: bench/run_repair_bench.sh [--binary PATH] [--time-limit S] [--seeds K]
-#                                  [--extras] [--only REGEX] [--out FILE] [--list]
+#                                  [--max-started N] [--extras] [--only REGEX]
+#                                  [--out FILE] [--list]
 #   --binary      the repair_latency program (default build/release/bench/repair_latency)
 #   --time-limit  seconds per phase (initial plan, execution up to the event,
 #                 repair, scratch); default 10
 #   --seeds       seeds per size, effector count and event kind; default 3
+#   --max-started at most N actions started before the event (default: up to
+#                 half the initial plan's), which shortens the execution to it
 #   --extras      also run the extra configurations (other strategies)
 #   --only REGEX  only the configurations whose title matches (extended regex)
 #   --out FILE    also write the report to FILE
@@ -38,20 +41,22 @@ PROJECT_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 binary="$PROJECT_ROOT/build/release/bench/repair_latency"
 time_limit=10
 seeds=3
+max_started=""
 extras=0
 only=""
 out=""
 list=0
-usage() { sed -n 2,18p "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n 2,21p "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 bad() { echo "run_repair_bench: $1" >&2; usage >&2; exit 2; }
 while (($#)); do
   case "$1" in
-    --binary | --time-limit | --seeds | --only | --out)
+    --binary | --time-limit | --seeds | --max-started | --only | --out)
       (($# >= 2)) || bad "missing value after $1"
       case "$1" in
         --binary) binary="$2" ;;
         --time-limit) time_limit="$2" ;;
         --seeds) seeds="$2" ;;
+        --max-started) max_started="$2" ;;
         --only) only="$2" ;;
         --out) out="$2" ;;
       esac
@@ -65,6 +70,10 @@ done
 [[ "$time_limit" =~ ^[0-9]+([.][0-9]+)?$ ]] && awk -v t="$time_limit" 'BEGIN { exit !(t > 0) }' ||
   bad "--time-limit wants a positive number of seconds, not '$time_limit'"
 [[ "$seeds" =~ ^[1-9][0-9]*$ ]] || bad "--seeds wants a positive integer, not '$seeds'"
+[[ -z "$max_started" || "$max_started" =~ ^[0-9]+$ ]] ||
+  bad "--max-started wants a number of actions, not '$max_started'"
+common=(--seeds "$seeds" --time-limit "$time_limit")
+[[ -n "$max_started" ]] && common+=(--max-started "$max_started")
 
 selected=()
 for entry in "${configurations[@]}"; do
@@ -77,7 +86,7 @@ done
 if ((list)); then
   for entry in "${selected[@]}"; do
     IFS='|' read -r title set options <<<"$entry"
-    echo "$title: repair_latency $options --seeds $seeds --time-limit $time_limit"
+    echo "$title: repair_latency $options ${common[*]}"
   done
   exit 0
 fi
@@ -92,7 +101,7 @@ for entry in "${selected[@]}"; do
   index=$((index + 1))
   echo "run_repair_bench: [$index/${#selected[@]}] $title" >&2
   read -r -a arguments <<<"$options"
-  if ! "$binary" "${arguments[@]}" --seeds "$seeds" --time-limit "$time_limit" \
+  if ! "$binary" "${arguments[@]}" "${common[@]}" \
     >"$work/$index.md" 2> >(tee "$work/$index.err" >&2); then
     echo "run_repair_bench: repair_latency failed on '$title' (see $work/$index.err)" >&2
     exit 1
@@ -105,12 +114,12 @@ elapsed=$(($(date +%s) - started))
 report() {
   echo "## Repair latency, $(date -u +%Y-%m-%d), $(nproc) cores"
   echo
-  echo "\`bench/run_repair_bench.sh --time-limit $time_limit --seeds $seeds$( ((extras)) && echo " --extras")$([[ -n "$only" ]] && echo " --only '$only'")\`," \
+  echo "\`bench/run_repair_bench.sh ${common[*]}$( ((extras)) && echo " --extras")$([[ -n "$only" ]] && echo " --only '$only'")\`," \
     "$elapsed s in all; program: $binary"
   echo
   for entry in "${selected[@]}"; do
     IFS='|' read -r title set options <<<"$entry"
-    echo "- $title: \`repair_latency $options --seeds $seeds --time-limit $time_limit\`"
+    echo "- $title: \`repair_latency $options ${common[*]}\`"
   done
   for part in 2 1; do
     echo
