@@ -210,7 +210,7 @@ class ExecutedRun {
         run_.repair = repair_;
         break;
       case Stage::kDone:
-        run_.repair = repair_;
+        if (run_.event_happened) run_.repair = repair_;
         break;
     }
     return changed_;
