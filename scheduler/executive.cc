@@ -183,7 +183,10 @@ ExecutionResult Executive::run() {
         }
         break;
       case RunStatus::kCommitment:
-        repair_deadline_.reset();  // the search got somewhere
+        // An execution means the repair got somewhere; an excision the
+        // world caused is part of the repair, which goes on under its budget.
+        if (scheduler_->pending_commitment()->record.flaw_class == kUnexecutedActionClass)
+          repair_deadline_.reset();
         handle_commitment();
         break;
       case RunStatus::kSolved:

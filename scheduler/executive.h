@@ -119,8 +119,9 @@ struct ExecutiveOptions {
   std::optional<sim::Time> horizon;  // give up once the clock passes it
   std::uint64_t max_restarts = 8;    // fresh starts in one run
   // How many cycles the search may spend after the world changed before it
-  // reaches a commitment again (an execution to start, a world-caused
-  // excision) or a plan with nothing left to do; past that the executive
+  // reaches an execution again, or a plan with nothing left to do (the
+  // excisions the world caused come on the way and do not count as
+  // arriving); past that the executive
   // starts afresh, as after a dead end (at most max_restarts times; then the
   // repair goes on unbounded). A plan-space repair keeps every range it can,
   // and some changes leave the old ranges unrepairable without the search

@@ -50,9 +50,11 @@ int class_tier(std::string_view flaw_class) {
     return 0;
   if (flaw_class == common::kContestedRange) return 2;
   if (flaw_class == common::kRedundantAction) return 3;
-  if (flaw_class == common::kUnexecutedAction) return 4;
+  if (flaw_class == common::kUnexecutedAction) return 5;
   return 1;
 }
+// Planning work deferred behind the excisions (see BestFirst::tier_of).
+constexpr int kDeferredTier = 4;
 
 class BestFirst final : public ks::Strategy {
  public:
@@ -91,40 +93,16 @@ class BestFirst final : public ks::Strategy {
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
     const std::string_view flaw_class = task.flaw_class();
     if (common::awaits_sensing(plan, task)) return false;
-    if (flaw_class == common::kUnsupportedPrecondition) {
-      // A step an adapted guide drops is to be excised once nothing
-      // needs it: supporting its preconditions would only lead away.
-      if (const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
-          guide != nullptr && guide->adapted() &&
-          guide->drops(common::precondition_consumer(task.flaw())))
-        return false;
+    if (flaw_class == common::kUnsupportedPrecondition)
       return !common::awaits_expansion(plan, task.flaw(), hold_below_any_compound_);
-    }
-    if (flaw_class == common::kUnresolvedConflict) {
-      // A conflict on a range made before the world changed that no order
-      // can resolve, or that an adapted guide does not keep, waits for
-      // retract-range to decide whether the range stays (contested-range).
-      // So does a conflict with a step an adapted guide drops: it goes once
-      // nothing needs it, and the conflict with it.
-      const bb::RangeId range = task.flaw().key[2];
-      const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
-      if (guide != nullptr && guide->adapted() && plan.range_alive(range) &&
-          (guide->drops(common::conflict_clobberer(task.flaw())) ||
-           guide->drops(plan.range(range).producer) || guide->drops(plan.range(range).consumer)))
-        return false;
-      if (plan.range_alive(range) && plan.made_before_world_change(range)) {
-        if (task.fix_count() == 0) return false;
-        if (guide != nullptr && !guide->old_range_agrees(plan, range)) return false;
-      }
-      if (postpone_possible_conflicts_)
-        return !common::conflict_is_possible_only(plan, task.flaw());
-    }
+    if (flaw_class == common::kUnresolvedConflict && postpone_possible_conflicts_)
+      return !common::conflict_is_possible_only(plan, task.flaw());
     return true;
   }
 
   bool prefer(const bb::Plan& plan, const ks::AgendaEntry& a,
               const ks::AgendaEntry& b) const override {
-    const int a_tier = class_tier(a.flaw_class()), b_tier = class_tier(b.flaw_class());
+    const int a_tier = tier_of(plan, a), b_tier = tier_of(plan, b);
     if (a_tier != b_tier) return a_tier < b_tier;
     // The world's repairs in the paper's order: a range is extended to what
     // an execution achieved before the execution's step is excised.
@@ -237,6 +215,38 @@ class BestFirst final : public ks::Strategy {
   static constexpr double kOffGuidePenalty = 1e6;
   // Below one step of work, so only a tie-break.
   static constexpr double kOpenConditionTie = 1.0 / 64;
+
+  // The task's tier: its class's, except planning work that repair defers
+  // behind the contested ranges and excisions, so that what the world made
+  // obsolete goes before anyone works on it (and is worked on, in the end,
+  // if it does not go):
+  //   - the preconditions of a step an adapted guide drops, and conflicts
+  //     with such a step: it goes once nothing needs it, and they with it;
+  //   - a conflict on a range made before the world changed that no order
+  //     can resolve or that an adapted guide does not keep: retract-range
+  //     decides first whether the range stays.
+  // Deferred, not held: held tasks would make an executive wait for the
+  // world, and this work needs no news from it.
+  int tier_of(const bb::Plan& plan, const ks::AgendaEntry& task) const {
+    const int tier = class_tier(task.flaw_class());
+    if (tier != 1) return tier;
+    const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
+    const bool adapted = guide != nullptr && guide->adapted();
+    if (task.flaw_class() == common::kUnsupportedPrecondition)
+      return adapted && guide->drops(common::precondition_consumer(task.flaw())) ? kDeferredTier
+                                                                                 : tier;
+    if (task.flaw_class() != common::kUnresolvedConflict) return tier;
+    const bb::RangeId range = task.flaw().key[2];
+    if (!plan.range_alive(range)) return tier;
+    if (adapted &&
+        (guide->drops(common::conflict_clobberer(task.flaw())) ||
+         guide->drops(plan.range(range).producer) || guide->drops(plan.range(range).consumer)))
+      return kDeferredTier;
+    if (plan.made_before_world_change(range) &&
+        (task.fix_count() == 0 || (guide != nullptr && !guide->old_range_agrees(plan, range))))
+      return kDeferredTier;
+    return tier;
+  }
 
   static common::ForwardSearchLimits guide_limits(const ks::OptionValues& options) {
     common::ForwardSearchLimits limits;

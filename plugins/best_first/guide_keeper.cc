@@ -35,10 +35,9 @@ std::string_view repair_name(AdaptedSequence::Repair repair) {
 }  // namespace
 
 GuideKeeper::Key GuideKeeper::key_of(const bb::Plan& plan) {
-  std::size_t alive = 0;
-  for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
-    alive += plan.cwd_fact_alive(fact);
-  return Key{&plan.task(), plan.cwd_slot_count(), alive};
+  // Within one plan's history the CWD changes only with the world's
+  // events, which the epoch counts (undo turns it back).
+  return Key{&plan.task(), plan.cwd_slot_count(), plan.world_epoch()};
 }
 
 common::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
@@ -118,18 +117,7 @@ GuideKeeper::StepsToCome GuideKeeper::steps_to_come(const bb::Plan& plan) {
   return steps;
 }
 
-namespace {
-
-bool has_broken_ranges(const bb::Plan& plan) {
-  for (bb::RangeId r = 0; r < plan.range_count(); ++r)
-    if (plan.range_alive(r) && plan.range_unsupported(r)) return true;
-  return false;
-}
-
-}  // namespace
-
 const PlanGuide* GuideKeeper::guide(const bb::Plan& plan) {
-  if (adaptation_pending_) adapt_now(plan, true);
   const Key key = key_of(plan);
   if (!key_ || !(*key_ == key)) {
     key_ = key;
@@ -139,7 +127,6 @@ const PlanGuide* GuideKeeper::guide(const bb::Plan& plan) {
 }
 
 void GuideKeeper::adapt_now(const bb::Plan& plan, bool world_changed) {
-  adaptation_pending_ = false;
   adapted_for_ = steps_to_come(plan);
   std::optional<PlanGuide> adapted = adapt(plan);
   if (!adapted && world_changed) adapted = search(plan);
@@ -154,7 +141,6 @@ void GuideKeeper::new_root(const bb::Plan& plan, knowledge_sources::RootChange c
     // one's guide applies to its steps.
     key_.reset();
     guide_.reset();
-    adaptation_pending_ = false;
     return;
   }
   if (plan.problem().has_htn) {
@@ -165,13 +151,7 @@ void GuideKeeper::new_root(const bb::Plan& plan, knowledge_sources::RootChange c
   // Nothing was followed yet (no plan rated since the root changed): leave
   // the guide to be made when one is.
   if (!key_) return;
-  const bool world_changed = change == RootChange::kWorldChange || adaptation_pending_;
-  if (has_broken_ranges(plan)) {
-    // The excisions come first (they are commitments); adapt after them.
-    adaptation_pending_ = true;
-    key_ = key_of(plan);
-    return;
-  }
+  const bool world_changed = change == RootChange::kWorldChange;
   // A commitment that changed no step (an excision the world caused: ranges
   // and their bindings only) leaves the adapted sequence as it was.
   if (!world_changed && guide_ && guide_->adapted() && steps_to_come(plan) == adapted_for_ &&

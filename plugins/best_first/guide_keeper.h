@@ -66,7 +66,7 @@ class GuideKeeper {
   struct Key {
     const blackboard::PlanningTask* task = nullptr;
     std::size_t cwd_slots = 0;
-    std::size_t cwd_facts = 0;
+    std::uint64_t world_epoch = 0;
     friend bool operator==(const Key&, const Key&) = default;
   };
   static Key key_of(const blackboard::Plan& plan);
@@ -87,10 +87,6 @@ class GuideKeeper {
   std::optional<Key> key_;
   std::optional<PlanGuide> guide_;
   StepsToCome adapted_for_;  // steps_to_come of the plan guide_ was adapted from
-  // The world changed while ranges it broke were still in the plan: their
-  // bindings still tie the steps to the old world, so the adaptation waits
-  // until they are excised (the next commitments), or until a plan is rated.
-  bool adaptation_pending_ = false;
   std::unique_ptr<common::SearchSpace> space_;
   const blackboard::PlanningTask* space_task_ = nullptr;
   bool space_failed_ = false;  // no space for space_task_ (see space_for)

@@ -1,12 +1,9 @@
 #include "plugins/best_first/plan_adaptation.h"
 
 #include <algorithm>
-#include <limits>
-#include <tuple>
-#include <unordered_map>
 #include <utility>
 
-#include "plugins/common/method_preconditions.h"
+#include "plugins/best_first/plan_replay.h"
 
 namespace ipem::plugins::best_first {
 
@@ -16,274 +13,181 @@ using common::GroundStep;
 
 namespace {
 
-bool still_to_come(const bb::Plan& plan, bb::StepId s) {
-  return plan.alive(s) && plan.kind(s) == bb::StepKind::kPrimitive &&
-         (plan.state(s) == bb::StepState::kUnexecuted ||
-          plan.state(s) == bb::StepState::kExecuting) &&
-         !common::is_synthetic_action(plan.domain(), plan.schema(s));
-}
-
-// The plan's steps still to come, in an order the plan's orderings allow,
-// each with one object per argument (filled in by the replay's grounding).
-struct Remaining {
-  std::vector<bb::StepId> steps;
-  std::vector<GroundStep> ground;
-  std::size_t executing = 0;  // the first `executing` steps are in execution
-};
-
-std::optional<Remaining> remaining_steps(const bb::Plan& plan,
-                                         std::span<const std::int64_t> order_hint) {
-  std::vector<bb::StepId> steps;
-  for (bb::StepId s = 2; s < plan.step_count(); ++s) {
-    if (plan.alive(s) && plan.kind(s) == bb::StepKind::kCompound) return std::nullopt;
-    if (still_to_come(plan, s)) steps.push_back(s);
-  }
-  const std::size_t n = steps.size();
-  // Kahn's algorithm on "necessarily before": executing steps first, then
-  // the order the old guide had, then step ids.
-  const auto key = [&](std::size_t i) {
-    const bb::StepId s = steps[i];
-    const std::int64_t position = s < order_hint.size() && order_hint[s] >= 0
-                                      ? order_hint[s]
-                                      : std::numeric_limits<std::int64_t>::max();
-    return std::make_tuple(plan.state(s) == bb::StepState::kExecuting ? 0 : 1, position, s);
-  };
-  std::vector<std::size_t> waiting(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      if (i != j && plan.necessarily_before(steps[j], steps[i])) ++waiting[i];
-  std::vector<bool> placed(n, false);
-  Remaining out;
-  for (std::size_t round = 0; round < n; ++round) {
-    std::size_t best = n;
-    for (std::size_t i = 0; i < n; ++i)
-      if (!placed[i] && waiting[i] == 0 && (best == n || key(i) < key(best))) best = i;
-    if (best == n) return std::nullopt;  // a cycle: not a well-formed plan
-    placed[best] = true;
-    out.steps.push_back(steps[best]);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!placed[i] && plan.necessarily_before(steps[best], steps[i])) --waiting[i];
-  }
-  for (const bb::StepId s : out.steps) out.executing += plan.state(s) == bb::StepState::kExecuting;
-  out.ground.resize(n);
-  return out;
-}
-
-// Objects for the plan's variables, chosen as the replay reaches them
-// (SIPE's reinstantiation, which the paper likens to excising a range and
-// reducing prior at BEGIN): a class the bindings leave open takes the
-// object the guide gave it if that still serves, else the first object it
-// may denote that makes the step's literals it completes hold in the state
-// reached, else the first it may denote at all. Classes that must differ
-// are kept apart.
-class Grounder {
+// One grounding of the steps to come, replayed from the current world: how
+// far the steps apply, and what could mend them where they stop.
+class Replay {
  public:
-  Grounder(const bb::Plan& plan, const common::SearchSpace& space,
-           std::span<const std::vector<bb::ObjectId>> hint)
-      : plan_(plan), bindings_(plan.bindings()), space_(space), hint_(hint) {}
-
-  // The objects of step `s`'s arguments; its preconditions steer the
-  // choices when `state` is given. Nullopt when a class denotes nothing.
-  std::optional<std::vector<bb::ObjectId>> step(bb::StepId s, const std::uint64_t* state) {
-    const std::span<const bb::VarId> args = plan_.args(s);
-    std::vector<bb::ObjectId> out;
-    for (std::size_t q = 0; q < args.size(); ++q) {
-      const std::optional<bb::ObjectId> hint =
-          s < hint_.size() && q < hint_[s].size() ? std::optional(hint_[s][q]) : std::nullopt;
-      const std::optional<bb::ObjectId> object =
-          choose(args[q], hint, plan_.preconditions(s), state);
-      if (!object) return std::nullopt;
-      out.push_back(*object);
+  Replay(const common::SearchSpace& space, replay::Grounding grounding, const gs::State& start)
+      : space_(space),
+        task_(space.ground()),
+        g_(std::move(grounding)),
+        n_(g_.remaining.steps.size()),
+        need_(replay::regress(task_, g_.actions, g_.end_goals)),
+        dropped_(n_, false) {
+    // Executing steps have started: their effects are still expected,
+    // whatever holds now of their preconditions.
+    gs::State state = start;
+    std::size_t i = 0;
+    for (; i < g_.remaining.executing; ++i) {
+      if (g_.actions[i]) gs::apply(task_, *g_.actions[i], state.data());
+      kept_.push_back(i);
     }
+    expected_ = state;
+    // Then the others, a step the rest no longer needs left out, until one
+    // no longer applies.
+    for (; i < n_; ++i) {
+      before_.push_back(state);
+      kept_before_.push_back(kept_.size());
+      if (need_.satisfied(i + 1, state)) {
+        dropped_[i] = true;
+        continue;
+      }
+      if (!g_.actions[i] || !gs::applicable(task_, *g_.actions[i], state.data())) break;
+      gs::apply(task_, *g_.actions[i], state.data());
+      kept_.push_back(i);
+    }
+    failure_ = i;
+    before_.push_back(state);
+    kept_before_.push_back(kept_.size());
+    complete_ = i == n_ && gs::is_goal(g_.end_goals, state.data());
+  }
+
+  // The steps still apply and reach the goals (some may be dropped).
+  bool complete() const { return complete_; }
+  AdaptedSequence as_is() const {
+    const bool any = std::find(dropped_.begin(), dropped_.end(), true) != dropped_.end();
+    return compose(n_, n_, {},
+                   any ? AdaptedSequence::Repair::kDropped : AdaptedSequence::Repair::kNone);
+  }
+
+  // A window [begin, end) of the old steps to replace by a bridge from the
+  // state before `begin` into the weakest precondition of the suffix from
+  // `end`; h is the bridge's estimate, cost the sequence's length with it.
+  struct Window {
+    std::size_t begin = 0, end = 0, h = 0, cost = 0;
+  };
+  // The windows around the failing step k, at most `extra` on each side:
+  // begin < k puts the bridge in earlier (the steps from there on replayed
+  // after it), end > k drops steps the bridge makes unnecessary; first the
+  // largest window the world has closed already (an empty bridge).
+  std::vector<Window> windows(common::SearchSpace& space, std::size_t extra) const {
+    std::vector<Window> out;
+    const std::size_t k = failure_, first = g_.remaining.executing;
+    for (std::size_t end = n_ + 1; end-- > k + 1;)
+      if (need_.satisfied(end, before_.back())) {
+        out.push_back({k, end, 0, cost(k, end, 0)});
+        break;
+      }
+    const auto add = [&](std::size_t begin, std::size_t end) {
+      if (!need_.valid[end]) return;
+      const std::uint64_t h = space.estimate(state_before(begin), need_.goals(task_, end));
+      if (h != gs::FfHeuristic::kInfinite)
+        out.push_back({begin, end, static_cast<std::size_t>(h),
+                       cost(begin, end, static_cast<std::size_t>(h))});
+    };
+    for (std::size_t begin = k - std::min(k - first, extra); begin <= k; ++begin) add(begin, begin);
+    for (std::size_t end = k + 1; end <= std::min(n_, k + extra); ++end) add(k, end);
     return out;
   }
 
-  // END's goals, ground; the classes still open chosen to make them hold in
-  // `state` where they can.
-  std::optional<std::vector<common::GroundGoal>> goals(const std::uint64_t* state) {
-    const std::span<const bb::PlanLiteral> goals = plan_.preconditions(bb::kEndStep);
-    std::vector<common::GroundGoal> out;
-    for (const bb::PlanLiteral& goal : goals) {
-      common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
-      for (const bb::VarId arg : goal.args) {
-        const std::optional<bb::ObjectId> object = choose(arg, std::nullopt, goals, state);
-        if (!object) return std::nullopt;
-        ground.atom.args.push_back(*object);
-      }
-      out.push_back(std::move(ground));
+  std::optional<std::vector<std::uint32_t>> bridge(
+      common::SearchSpace& space, const Window& w,
+      const common::ForwardSearchLimits& limits) const {
+    if (w.h == 0 && need_.satisfied(w.end, state_before(w.begin)))
+      return std::vector<std::uint32_t>{};
+    return space.bridge(state_before(w.begin), need_.goals(task_, w.end), limits);
+  }
+  std::size_t cost(std::size_t begin, std::size_t end, std::size_t bridge) const {
+    return kept_before_[begin - g_.remaining.executing] + bridge + (n_ - end);
+  }
+
+  AdaptedSequence with_bridge(const Window& w, const std::vector<std::uint32_t>& bridge) const {
+    std::vector<GroundStep> steps;
+    for (const std::uint32_t a : bridge) steps.push_back(space_.step(a));
+    return compose(
+        w.begin, w.end, std::move(steps),
+        bridge.empty() ? AdaptedSequence::Repair::kDropped : AdaptedSequence::Repair::kBridged);
+  }
+
+  // Everything after the steps that still apply planned again.
+  std::optional<AdaptedSequence> replanned_tail(common::SearchSpace& space,
+                                                const common::ForwardSearchLimits& limits,
+                                                bool ground_goal) const {
+    const gs::State& state = before_.back();
+    std::vector<GroundStep> rest;
+    if (ground_goal) {
+      common::ForwardSearchResult found = space.plan(state, limits);
+      if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+      rest = std::move(found.plan);
+    } else {
+      // Towards END's goals as the plan binds them, which for a goal with
+      // variables need not be the instance the space's own goal would pick.
+      const std::optional<std::vector<std::uint32_t>> actions =
+          space.bridge(state, g_.end_goals, limits);
+      if (!actions) return std::nullopt;
+      for (const std::uint32_t a : *actions) rest.push_back(space.step(a));
     }
-    return out;
+    return compose(failure_, n_, std::move(rest), AdaptedSequence::Repair::kReplanned);
+  }
+
+  // A plan from what the executing steps will leave, onto which the steps
+  // to come are mapped where they agree.
+  std::optional<AdaptedSequence> replanned(common::SearchSpace& space,
+                                           const common::ForwardSearchLimits& limits) const {
+    common::ForwardSearchResult fresh = space.plan(expected_, limits);
+    if (fresh.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+    AdaptedSequence mapped = replay::map_onto(g_.remaining, std::move(fresh.plan));
+    mapped.goals = g_.goals;
+    return mapped;
   }
 
  private:
-  std::optional<bb::ObjectId> known(bb::VarId node) const {
-    if (const std::optional<bb::ObjectId> value = bindings_.value(node)) return value;
-    const auto it = chosen_.find(bindings_.find(node));
-    if (it == chosen_.end()) return std::nullopt;
-    return it->second;
-  }
-  bool clashes(bb::VarId root, bb::ObjectId object) const {
-    for (const auto& [other, value] : chosen_)
-      if (value == object && other != root && bindings_.separated(root, other)) return true;
-    return false;
-  }
-  // Whether every literal that `root` = `object` makes ground holds.
-  bool serves(bb::VarId root, bb::ObjectId object, std::span<const bb::PlanLiteral> literals,
-              const std::uint64_t* state) const {
-    bb::GroundAtom atom;
-    for (const bb::PlanLiteral& literal : literals) {
-      bool involved = false, ground = true;
-      atom.predicate = literal.predicate;
-      atom.args.clear();
-      for (const bb::VarId arg : literal.args) {
-        if (bindings_.find(arg) == root) {
-          involved = true;
-          atom.args.push_back(object);
-        } else if (const std::optional<bb::ObjectId> value = known(arg)) {
-          atom.args.push_back(*value);
-        } else {
-          ground = false;
-          break;
-        }
-      }
-      if (!involved || !ground) continue;
-      const std::optional<std::uint32_t> id = space_.atom(atom);
-      const bool holds = id && gs::holds(state, *id);
-      if (holds != literal.positive) return false;
-    }
-    return true;
-  }
-  std::optional<bb::ObjectId> choose(bb::VarId node, std::optional<bb::ObjectId> hint,
-                                     std::span<const bb::PlanLiteral> literals,
-                                     const std::uint64_t* state) {
-    if (const std::optional<bb::ObjectId> value = known(node)) return value;
-    const bb::VarId root = bindings_.find(node);
-    std::vector<bb::ObjectId> candidates;
-    if (hint && bindings_.can_denote(node, *hint) && !clashes(root, *hint))
-      candidates.push_back(*hint);
-    for (const bb::ObjectId object : bindings_.domain(node))
-      if (!clashes(root, object)) candidates.push_back(object);
-    if (candidates.empty()) return std::nullopt;
-    bb::ObjectId pick = candidates.front();
-    if (state != nullptr)
-      for (const bb::ObjectId object : candidates)
-        if (serves(root, object, literals, state)) {
-          pick = object;
-          break;
-        }
-    chosen_.emplace(root, pick);
-    return pick;
+  const gs::State& state_before(std::size_t at) const {
+    return before_[at - g_.remaining.executing];
   }
 
-  const bb::Plan& plan_;
-  const bb::Codesignation& bindings_;
+  // The kept steps before `begin`, then `bridge`, then the steps from `end`
+  // on; the steps from `begin` to `end`, and those dropped before `begin`,
+  // left out.
+  AdaptedSequence compose(std::size_t begin, std::size_t end, std::vector<GroundStep> bridge,
+                          AdaptedSequence::Repair repair) const {
+    AdaptedSequence out;
+    out.repair = repair;
+    out.goals = g_.goals;
+    out.bridge_length = bridge.size();
+    const auto keep = [&](std::size_t i) {
+      out.steps.push_back(g_.remaining.ground[i]);
+      out.plan_steps.push_back(g_.remaining.steps[i]);
+    };
+    const std::size_t prefix = begin >= n_ ? kept_.size() : kept_before_[begin - first()];
+    for (std::size_t k = 0; k < prefix; ++k) keep(kept_[k]);
+    for (GroundStep& step : bridge) {
+      out.steps.push_back(std::move(step));
+      out.plan_steps.push_back(bb::kNoStep);
+    }
+    for (std::size_t j = end; j < n_; ++j) keep(j);
+    for (std::size_t i = first(); i < n_; ++i) {
+      const bool left_out = i < begin ? dropped_[i] : i < end;
+      if (left_out) out.dropped.push_back(g_.remaining.steps[i]);
+    }
+    std::sort(out.dropped.begin(), out.dropped.end());
+    return out;
+  }
+  std::size_t first() const { return g_.remaining.executing; }
+
   const common::SearchSpace& space_;
-  std::span<const std::vector<bb::ObjectId>> hint_;
-  std::unordered_map<bb::VarId, bb::ObjectId> chosen_;  // class root -> object
+  const gs::GroundTask& task_;
+  replay::Grounding g_;
+  std::size_t n_;
+  replay::Regression need_;
+  std::vector<bool> dropped_;             // left out by the replay as unnecessary
+  std::vector<std::size_t> kept_;         // the steps the replay kept, in order
+  std::vector<gs::State> before_;         // the state before each step from first() to the failure
+  std::vector<std::size_t> kept_before_;  // kept_.size() there
+  gs::State expected_;                    // after the executing steps
+  std::size_t failure_ = 0;               // the first step that no longer applies, or n_
+  bool complete_ = false;
 };
-
-// Bitset helpers over ground::State.
-bool contains_all(const gs::State& state, const gs::State& atoms) {
-  for (std::size_t w = 0; w < atoms.size(); ++w)
-    if ((state[w] & atoms[w]) != atoms[w]) return false;
-  return true;
-}
-bool contains_none(const gs::State& state, const gs::State& atoms) {
-  for (std::size_t w = 0; w < atoms.size(); ++w)
-    if ((state[w] & atoms[w]) != 0) return false;
-  return true;
-}
-
-// The weakest precondition of the suffix from each position: the atoms
-// that must hold and those that must not for steps j.. to apply in turn and
-// reach the goals. `valid[j]` false: no state lets that suffix through (a
-// step deletes what a later one needs, or has no ground instance).
-struct Regression {
-  std::vector<gs::State> positive, negative;
-  std::vector<bool> valid;
-
-  bool satisfied(std::size_t j, const gs::State& state) const {
-    return valid[j] && contains_all(state, positive[j]) && contains_none(state, negative[j]);
-  }
-  gs::Goals goals(const gs::GroundTask& task, std::size_t j) const {
-    std::vector<std::uint32_t> pos, neg;
-    for (std::uint32_t atom = 0; atom < task.atom_count; ++atom) {
-      if (gs::holds(positive[j].data(), atom)) pos.push_back(atom);
-      if (gs::holds(negative[j].data(), atom)) neg.push_back(atom);
-    }
-    return gs::make_goals(task, std::move(pos), std::move(neg));
-  }
-};
-
-Regression regress(const gs::GroundTask& task,
-                   std::span<const std::optional<std::uint32_t>> actions, const gs::Goals& goals) {
-  const std::size_t n = actions.size();
-  const std::size_t words = gs::state_words(task);
-  Regression r;
-  r.positive.assign(n + 1, gs::State(words, 0));
-  r.negative.assign(n + 1, gs::State(words, 0));
-  r.valid.assign(n + 1, true);
-  for (const std::uint32_t atom : goals.positive) gs::set_atom(r.positive[n].data(), atom);
-  for (const std::uint32_t atom : goals.negative) gs::set_atom(r.negative[n].data(), atom);
-  for (std::size_t j = n; j-- > 0;) {
-    if (!r.valid[j + 1] || !actions[j]) {
-      r.valid[j] = false;
-      continue;
-    }
-    const std::uint32_t a = *actions[j];
-    gs::State pos = r.positive[j + 1], neg = r.negative[j + 1];
-    bool consistent = true;
-    for (const std::uint32_t atom : task.deletes[a]) {
-      consistent = consistent && !gs::holds(pos.data(), atom);
-      gs::clear_atom(neg.data(), atom);
-    }
-    for (const std::uint32_t atom : task.adds[a]) {
-      consistent = consistent && !gs::holds(neg.data(), atom);
-      gs::clear_atom(pos.data(), atom);
-    }
-    for (const std::uint32_t atom : task.positive[a]) gs::set_atom(pos.data(), atom);
-    for (const std::uint32_t atom : task.negative[a]) gs::set_atom(neg.data(), atom);
-    // A precondition both true and false can never hold.
-    for (std::size_t w = 0; w < words && consistent; ++w) consistent = (pos[w] & neg[w]) == 0;
-    r.valid[j] = consistent;
-    r.positive[j] = std::move(pos);
-    r.negative[j] = std::move(neg);
-  }
-  return r;
-}
-
-// The steps still to come mapped onto `fresh`, a sequence planned afresh
-// from the state after the executing steps: each step of `fresh`, in order,
-// keeps the first step to come (in `remaining`'s order) not used yet that
-// is after the last kept one and stands for the same ground action; the
-// executing steps stay in front; every other step to come is dropped.
-AdaptedSequence map_onto(const Remaining& remaining, std::vector<GroundStep> fresh) {
-  AdaptedSequence out;
-  out.repair = AdaptedSequence::Repair::kReplanned;
-  std::vector<bool> used(remaining.steps.size(), false);
-  for (std::size_t i = 0; i < remaining.executing; ++i) {
-    out.steps.push_back(remaining.ground[i]);
-    out.plan_steps.push_back(remaining.steps[i]);
-    used[i] = true;
-  }
-  std::size_t next = remaining.executing;  // steps before it are behind the last kept one
-  for (GroundStep& step : fresh) {
-    bb::StepId kept = bb::kNoStep;
-    for (std::size_t i = next; i < remaining.steps.size(); ++i)
-      if (!used[i] && remaining.ground[i] == step) {
-        used[i] = true;
-        kept = remaining.steps[i];
-        next = i + 1;
-        break;
-      }
-    out.steps.push_back(std::move(step));
-    out.plan_steps.push_back(kept);
-  }
-  for (std::size_t i = 0; i < remaining.steps.size(); ++i)
-    if (!used[i]) out.dropped.push_back(remaining.steps[i]);
-  std::sort(out.dropped.begin(), out.dropped.end());
-  return out;
-}
 
 }  // namespace
 
@@ -330,192 +234,71 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
                                           std::span<const std::int64_t> order_hint,
                                           const AdaptationLimits& limits) {
   if (plan.problem().has_htn) return std::nullopt;
-  std::optional<Remaining> remaining = remaining_steps(plan, order_hint);
+  const std::optional<replay::Remaining> remaining = replay::remaining_steps(plan, order_hint);
   if (!remaining) return std::nullopt;
-  const gs::GroundTask& task = space.ground();
   std::vector<bb::GroundAtom> cwd;
   for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
     if (plan.cwd_fact_alive(fact)) cwd.push_back(plan.cwd_fact(fact));
   const gs::State start = space.state(cwd);
 
-  // The grounding, as a first replay meets the steps: executing ones apply
-  // whatever holds, the others where they can.
-  const std::size_t n = remaining->steps.size();
-  std::vector<std::optional<std::uint32_t>> actions(n);
-  Grounder grounder(plan, space, hint);
-  gs::State state = start;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool executing = i < remaining->executing;
-    std::optional<std::vector<bb::ObjectId>> binding =
-        grounder.step(remaining->steps[i], executing ? nullptr : state.data());
-    if (!binding) return std::nullopt;
-    remaining->ground[i] = GroundStep{plan.schema(remaining->steps[i]), std::move(*binding)};
-    actions[i] = space.action(remaining->ground[i].action, remaining->ground[i].binding);
-    if (actions[i] && (executing || gs::applicable(task, *actions[i], state.data())))
-      gs::apply(task, *actions[i], state.data());
-  }
-  const std::optional<std::vector<common::GroundGoal>> goals = grounder.goals(state.data());
-  if (!goals) return std::nullopt;
-  std::vector<std::uint32_t> positive, negative;
-  for (const common::GroundGoal& goal : *goals) {
-    const std::optional<std::uint32_t> atom = space.atom(goal.atom);
-    if (!atom) {
-      if (goal.positive) return std::nullopt;  // unreachable from any state seen
-      continue;
-    }
-    (goal.positive ? positive : negative).push_back(*atom);
-  }
-  const gs::Goals end_goals = gs::make_goals(task, std::move(positive), std::move(negative));
+  // Two groundings: reinstantiation (the objects re-chosen where the world
+  // moved them, as a range excised and a prior at BEGIN would), and the
+  // plan's own bindings (a failed step done again rather than its consumers
+  // re-bound around it). Either may need no bridge at all.
+  std::vector<Replay> replays;
+  replays.reserve(2);
+  for (const bool loosen : {true, false})
+    if (std::optional<replay::Grounding> grounding =
+            replay::ground_steps(plan, space, hint, *remaining, start, loosen))
+      replays.emplace_back(space, std::move(*grounding), start);
+  for (const Replay& r : replays)
+    if (r.complete()) return r.as_is();
 
-  const Regression need = regress(task, actions, end_goals);
-  state = start;
-
-  AdaptedSequence out;
-  const auto keep = [&](std::size_t i) {
-    out.steps.push_back(remaining->ground[i]);
-    out.plan_steps.push_back(remaining->steps[i]);
-  };
-  // Executing steps have started: their effects are still expected,
-  // whatever holds now of their preconditions.
-  std::size_t i = 0;
-  for (; i < remaining->executing; ++i) {
-    if (actions[i]) gs::apply(task, *actions[i], state.data());
-    keep(i);
-  }
-  const gs::State expected = state;  // what the world will be once they end
-  std::vector<bool> dropped(n, false);
-  // The state before each step the replay reaches, and how many steps it
-  // keeps before it: where a bridge may go in.
-  std::vector<gs::State> before;
-  std::vector<std::size_t> kept_before;
-  for (; i < n; ++i) {
-    before.push_back(state);
-    kept_before.push_back(out.steps.size());
-    if (need.satisfied(i + 1, state)) {  // the rest needs nothing this step does
-      dropped[i] = true;
-      continue;
-    }
-    if (!actions[i] || !gs::applicable(task, *actions[i], state.data())) break;
-    gs::apply(task, *actions[i], state.data());
-    keep(i);
-  }
-  const auto finish = [&](AdaptedSequence::Repair repair) {
-    out.repair = repair;
-    out.goals = *goals;
-    for (std::size_t k = 0; k < n; ++k)
-      if (dropped[k]) out.dropped.push_back(remaining->steps[k]);
-    std::sort(out.dropped.begin(), out.dropped.end());
-    return out;
-  };
-  const bool any_dropped = std::find(dropped.begin(), dropped.end(), true) != dropped.end();
-  if (i == n && gs::is_goal(end_goals, state.data()))
-    return finish(any_dropped ? AdaptedSequence::Repair::kDropped : AdaptedSequence::Repair::kNone);
-
-  // Step k = i no longer applies (or the goals fail at the end). A window
-  // [begin, end) of the old steps is replaced by a bridge from the state
-  // before `begin` into the weakest precondition of the suffix from `end`:
-  // begin < k puts the bridge in earlier (the steps from there on are
-  // replayed after it), end > k drops steps the bridge makes unnecessary.
-  const std::size_t k = i;
-  before.push_back(state);
-  kept_before.push_back(out.steps.size());
-  const std::size_t first = remaining->executing;  // `before` is indexed from here
-  struct Window {
-    std::size_t begin = 0, end = 0;
-    std::vector<std::uint32_t> bridge;
-  };
-  const auto state_before = [&](std::size_t at) -> const gs::State& { return before[at - first]; };
-  const auto cost_of = [&](std::size_t begin, std::size_t end, std::size_t bridge) {
-    return kept_before[begin - first] + bridge + (n - end);
-  };
-  std::optional<Window> best;
-  const auto consider = [&](Window w) {
-    if (!best || cost_of(w.begin, w.end, w.bridge.size()) <
-                     cost_of(best->begin, best->end, best->bridge.size()))
-      best = std::move(w);
-  };
-  // Windows the world closed already: the suffix from `end` holds as it is.
-  for (std::size_t end = n + 1; end-- > k + 1;)
-    if (need.satisfied(end, state)) {
-      consider(Window{k, end, {}});
-      break;
-    }
-  // The candidates, by their estimated cost (h_FF of the bridge), cheapest
-  // first; searched until the best found costs no more than the next
-  // estimate, at most a few.
+  // Their windows together, cheapest estimate first; searched until the
+  // best found costs no more than the next estimate, a few at most.
   struct Candidate {
-    std::size_t estimate, begin, end;
+    std::size_t replay;
+    Replay::Window window;
   };
   std::vector<Candidate> candidates;
-  const std::size_t earliest = k - std::min(k - first, limits.extra_windows);
-  const std::size_t latest = std::min(n, k + limits.extra_windows);
-  const auto add_candidate = [&](std::size_t begin, std::size_t end) {
-    if (!need.valid[end]) return;
-    const std::uint64_t h = space.estimate(state_before(begin), need.goals(task, end));
-    if (h != gs::FfHeuristic::kInfinite)
-      candidates.push_back({cost_of(begin, end, static_cast<std::size_t>(h)), begin, end});
-  };
-  for (std::size_t begin = earliest; begin <= k; ++begin) add_candidate(begin, begin);
-  for (std::size_t end = k + 1; end <= latest; ++end) add_candidate(k, end);
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.estimate < b.estimate; });
-  common::ForwardSearchLimits bridge_limits = limits.replan;
-  bridge_limits.max_expansions = limits.bridge_expansions;
-  bridge_limits.improvement_expansions = limits.bridge_expansions;
-  std::size_t searches = 0;
+  for (std::size_t r = 0; r < replays.size(); ++r)
+    for (const Replay::Window& w : replays[r].windows(space, limits.extra_windows))
+      candidates.push_back({r, w});
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const Candidate& a, const Candidate& b) { return a.window.cost < b.window.cost; });
+  std::optional<AdaptedSequence> best;
+  std::size_t best_cost = 0, searches = 0;
   for (const Candidate& candidate : candidates) {
-    if (best && cost_of(best->begin, best->end, best->bridge.size()) <= candidate.estimate) break;
-    if (searches++ > limits.extra_windows) break;
-    if (std::optional<std::vector<std::uint32_t>> bridge = space.bridge(
-            state_before(candidate.begin), need.goals(task, candidate.end), bridge_limits))
-      consider(Window{candidate.begin, candidate.end, std::move(*bridge)});
-  }
-  if (best) {
-    // The steps kept before the window stay; those from its beginning on
-    // were replayed past it and come again after the bridge.
-    out.steps.resize(kept_before[best->begin - first]);
-    out.plan_steps.resize(out.steps.size());
-    for (std::size_t d = best->begin; d < n; ++d) dropped[d] = false;
-    for (std::size_t d = best->begin; d < best->end; ++d) dropped[d] = true;
-    for (const std::uint32_t a : best->bridge) {
-      out.steps.push_back(space.step(a));
-      out.plan_steps.push_back(bb::kNoStep);
+    if (best && best_cost <= candidate.window.cost) break;
+    if (searches++ > 2 * limits.extra_windows) break;
+    // A bridge is short; a search that runs long is after goals the state
+    // cannot reach (the weakest precondition of a suffix may hold atoms no
+    // state holds together), so its budget grows with the estimate only.
+    common::ForwardSearchLimits bridge_limits = limits.replan;
+    const std::size_t scale = (candidate.window.h + 1) * (candidate.window.h + 1);
+    bridge_limits.max_expansions = std::min(limits.bridge_expansions, 16 * scale + 16);
+    bridge_limits.improvement_expansions = bridge_limits.max_expansions;
+    const Replay& r = replays[candidate.replay];
+    if (const std::optional<std::vector<std::uint32_t>> bridge =
+            r.bridge(space, candidate.window, bridge_limits)) {
+      const std::size_t cost = r.cost(candidate.window.begin, candidate.window.end, bridge->size());
+      if (!best || cost < best_cost) {
+        best = r.with_bridge(candidate.window, *bridge);
+        best_cost = cost;
+      }
     }
-    out.bridge_length = best->bridge.size();
-    for (std::size_t j = best->end; j < n; ++j) keep(j);
-    return finish(best->bridge.empty() ? AdaptedSequence::Repair::kDropped
-                                       : AdaptedSequence::Repair::kBridged);
   }
-  // No short bridge: plan the rest again after the steps that still apply
-  // (towards END's goals as the plan binds them, which for a goal with
-  // variables need not be the instance the space's own goal would pick).
+  if (best) return best;
+
+  // No short bridge: the rest planned again after the steps that still
+  // apply (the plan's own grounding first), then everything.
   const bool ground_goal = plan.problem().goal_parameters.empty();
-  std::optional<std::vector<common::GroundStep>> rest;
-  if (ground_goal) {
-    common::ForwardSearchResult found = space.plan(state, limits.replan);
-    if (found.outcome == common::ForwardSearchResult::Outcome::kFound) rest = std::move(found.plan);
-  } else if (std::optional<std::vector<std::uint32_t>> actions =
-                 space.bridge(state, end_goals, limits.replan)) {
-    rest.emplace();
-    for (const std::uint32_t a : *actions) rest->push_back(space.step(a));
-  }
-  if (rest) {
-    for (std::size_t d = k; d < n; ++d) dropped[d] = true;
-    out.bridge_length = rest->size();
-    for (common::GroundStep& step : *rest) {
-      out.steps.push_back(std::move(step));
-      out.plan_steps.push_back(bb::kNoStep);
-    }
-    return finish(AdaptedSequence::Repair::kReplanned);
-  }
-  if (!ground_goal) return std::nullopt;
-  // Not even that: a plan from what the executing steps will leave, onto
-  // which the steps to come are mapped where they agree.
-  common::ForwardSearchResult fresh = space.plan(expected, limits.replan);
-  if (fresh.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
-  AdaptedSequence mapped = map_onto(*remaining, std::move(fresh.plan));
-  mapped.goals = *goals;
-  return mapped;
+  for (auto it = replays.rbegin(); it != replays.rend(); ++it)
+    if (std::optional<AdaptedSequence> tail = it->replanned_tail(space, limits.replan, ground_goal))
+      return tail;
+  if (!ground_goal || replays.empty()) return std::nullopt;
+  return replays.back().replanned(space, limits.replan);
 }
 
 }  // namespace ipem::plugins::best_first

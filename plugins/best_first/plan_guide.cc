@@ -235,9 +235,19 @@ bool PlanGuide::links_and_orders_agree(const bb::Plan& plan) const {
 }
 
 bool PlanGuide::orders_agree(const bb::Plan& plan, std::span<const bb::StepId> mapped) const {
-  for (const bb::StepId a : mapped)
-    for (const bb::StepId b : mapped)
-      if (index_of_step_[a] > index_of_step_[b] && plan.necessarily_before(a, b)) return false;
+  // From the last guide step down: no step met so far (a later one) may be
+  // necessarily before the next, one word-parallel test per step.
+  by_position_.assign(mapped.begin(), mapped.end());
+  std::sort(by_position_.begin(), by_position_.end(),
+            [&](bb::StepId a, bb::StepId b) { return index_of_step_[a] > index_of_step_[b]; });
+  const bb::OrderGraph& orders = plan.orders();
+  later_.assign((orders.node_count() + 63) / 64, 0);
+  for (const bb::StepId step : by_position_) {
+    const std::span<const std::uint64_t> before = orders.predecessor_bits(step);
+    for (std::size_t w = 0; w < before.size(); ++w)
+      if ((before[w] & later_[w]) != 0) return false;
+    later_[step >> 6] |= std::uint64_t{1} << (step & 63);
+  }
   return true;
 }
 
@@ -393,9 +403,7 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
     if (index_of_step_[s] < 0) return result;
     mapped.push_back(s);
   }
-  for (const bb::StepId a : mapped)
-    for (const bb::StepId b : mapped)
-      if (index_of_step_[a] > index_of_step_[b] && plan.necessarily_before(a, b)) return result;
+  if (!orders_agree(plan, mapped)) return result;
   worklist_.clear();
   result.follows = true;
   return result;

@@ -157,6 +157,8 @@ class PlanGuide {
   mutable std::vector<bool> guide_step_used_;
   mutable std::vector<blackboard::StepId> worklist_;
   mutable std::vector<std::pair<blackboard::StepId, std::uint32_t>> node_stack_;
+  mutable std::vector<blackboard::StepId> by_position_;
+  mutable std::vector<std::uint64_t> later_;
 };
 
 // The guide for `plan`'s task from its current CWD to its goals (and, for

@@ -134,15 +134,19 @@ class ExtendRange final : public KnowledgeSource {
                                           std::optional<bb::Codesignation>& scratch) const {
     const bb::StepId consumer = plan.range(range).consumer;
     const bb::PlanLiteral literal = plan.consumed_literal(range);
-    // The serendipitous case looks only at facts the world added after the
-    // range was made: a range made while the fact was already there was
-    // the planner's choice (BEGIN's fact may be clobbered before the
-    // consumer), and extending it would undo that choice over and over.
+    // Only facts the world added after the range was made count (for a
+    // positive literal): the paper's case is the *appearance* of the
+    // proposition, which an executed producer's success explains. A fact
+    // that was there when the range was made was the planner's to take
+    // (BEGIN's fact may be clobbered before the consumer, or serve
+    // elsewhere): extending to it would re-bind the consumer behind the
+    // planner's back, and for an unexecuted producer undo that choice over
+    // and over.
     const bool serendipity = plan.state(plan.range(range).producer) == bb::StepState::kUnexecuted;
     if (serendipity && !literal.positive) return {};
     std::vector<bb::CwdFactId> facts;
-    for (bb::CwdFactId f = serendipity ? plan.cwd_horizon(range) : 0; f < plan.cwd_slot_count();
-         ++f)
+    for (bb::CwdFactId f = literal.positive ? plan.cwd_horizon(range) : 0;
+         f < plan.cwd_slot_count(); ++f)
       if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate == literal.predicate &&
           plan.cwd_fact(f).args.size() == literal.args.size())
         facts.push_back(f);
@@ -157,8 +161,23 @@ class ExtendRange final : public KnowledgeSource {
     const std::size_t before_withdrawal = scratch->mark();
     scratch->withdraw(bb::range_owner(range));
     std::vector<std::uint32_t> out;
+    // For a producer that has started, the fact must be the effect it
+    // predicted (an argument it left open, such as an Ivar it answers,
+    // matches anything), not any fact that would fit the consumer once the
+    // range is gone: the extension is to what the execution achieved.
+    const bb::PlanLiteral predicted = plan.produced_literal(range);
+    const auto predicted_by_producer = [&](bb::CwdFactId f) {
+      if (serendipity) return true;
+      const std::vector<bb::ObjectId>& objects = plan.cwd_fact(f).args;
+      for (std::size_t i = 0; i < objects.size() && i < predicted.args.size(); ++i) {
+        const std::optional<bb::ObjectId> value = plan.bindings().value(predicted.args[i]);
+        if (value && *value != objects[i]) return false;
+      }
+      return true;
+    };
     if (literal.positive) {
       for (bb::CwdFactId f : facts) {
+        if (!predicted_by_producer(f)) continue;
         const std::size_t before_binding = scratch->mark();
         const std::vector<bb::ObjectId>& objects = plan.cwd_fact(f).args;
         bool bound = true;

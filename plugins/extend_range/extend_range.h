@@ -7,7 +7,10 @@
 // C for C's precondition L, such that a replacement R' from BEGIN exists:
 //   - L positive: a live CWD fact f whose atom possibly codesignates with L
 //     once R's own bindings are withdrawn (R' replaces R, so R's
-//     codesignations do not count). This is the paper's Figure 2: the range
+//     codesignations do not count); when P has started, f must also be the
+//     effect P predicted (each argument P has bound equal to f's, an
+//     argument it left open, such as an Ivar it answers, matching anything):
+//     the extension is to what the execution achieved. This is the paper's Figure 2: the range
 //     from `ask`, whose ?thing is an Ivar, to `dine`'s (likes ?p ?meal) is
 //     extended to the CWD fact (likes sandy fondue), which then binds ?meal
 //     to fondue; while R stands, ?meal is in the Ivar's class and can never
@@ -19,10 +22,13 @@
 // necessarily after C, that can clobber (common/threats.h) has an effect
 // that possibly clobbers L as R' would bind it.
 // Which producers count:
-//   - P executing or timed out: the paper's special case, always on. The
-//     fact's appearance is (at least partial) success of P's execution; a
-//     timed-out P is about to be excised, and extending first keeps what it
-//     achieved;
+//   - P executing or timed out: the paper's special case, always on, to
+//     facts the world added after R was made (slots at or above
+//     Plan::cwd_horizon(R)) for a positive L. The fact's appearance is (at
+//     least partial) success of P's execution; a timed-out P is about to be
+//     excised, and extending first keeps what it achieved. A fact that was
+//     already there says nothing of P, and taking it would re-bind C behind
+//     the planner's back;
 //   - P unexecuted: the serendipitous case, only with option `serendipitous`
 //     (bool, default false), for a positive L, and only to facts the world
 //     added after R was made (slots at or above Plan::cwd_horizon(R)). A
