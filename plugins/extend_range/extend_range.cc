@@ -134,19 +134,16 @@ class ExtendRange final : public KnowledgeSource {
                                           std::optional<bb::Codesignation>& scratch) const {
     const bb::StepId consumer = plan.range(range).consumer;
     const bb::PlanLiteral literal = plan.consumed_literal(range);
-    // Only facts the world added after the range was made count (for a
-    // positive literal): the paper's case is the *appearance* of the
-    // proposition, which an executed producer's success explains. A fact
-    // that was there when the range was made was the planner's to take
-    // (BEGIN's fact may be clobbered before the consumer, or serve
-    // elsewhere): extending to it would re-bind the consumer behind the
-    // planner's back, and for an unexecuted producer undo that choice over
-    // and over.
+    // The serendipitous case looks only at facts the world added after the
+    // range was made: a range made while the fact was already there was
+    // the planner's choice (BEGIN's fact may be clobbered before the
+    // consumer), and extending it would undo that choice over and over.
+    // (A started producer's case is held to its own prediction below.)
     const bool serendipity = plan.state(plan.range(range).producer) == bb::StepState::kUnexecuted;
     if (serendipity && !literal.positive) return {};
     std::vector<bb::CwdFactId> facts;
-    for (bb::CwdFactId f = literal.positive ? plan.cwd_horizon(range) : 0;
-         f < plan.cwd_slot_count(); ++f)
+    for (bb::CwdFactId f = serendipity ? plan.cwd_horizon(range) : 0; f < plan.cwd_slot_count();
+         ++f)
       if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate == literal.predicate &&
           plan.cwd_fact(f).args.size() == literal.args.size())
         facts.push_back(f);

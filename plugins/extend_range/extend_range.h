@@ -22,13 +22,12 @@
 // necessarily after C, that can clobber (common/threats.h) has an effect
 // that possibly clobbers L as R' would bind it.
 // Which producers count:
-//   - P executing or timed out: the paper's special case, always on, to
-//     facts the world added after R was made (slots at or above
-//     Plan::cwd_horizon(R)) for a positive L. The fact's appearance is (at
-//     least partial) success of P's execution; a timed-out P is about to be
-//     excised, and extending first keeps what it achieved. A fact that was
-//     already there says nothing of P, and taking it would re-bind C behind
-//     the planner's back;
+//   - P executing or timed out: the paper's special case, always on. The
+//     fact's appearance is (at least partial) success of P's execution; a
+//     timed-out P is about to be excised, and extending first keeps what it
+//     achieved. So the fact must be what P predicted (see above): any other
+//     fact that fits C says nothing of P, and taking it would re-bind C
+//     behind the planner's back;
 //   - P unexecuted: the serendipitous case, only with option `serendipitous`
 //     (bool, default false), for a positive L, and only to facts the world
 //     added after R was made (slots at or above Plan::cwd_horizon(R)). A

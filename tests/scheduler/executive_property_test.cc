@@ -1,19 +1,26 @@
 // A seeded property test of the executive: for many seeds, a random world
-// (durations, time-outs, effect delays, failures of every mode, exogenous
-// moves of the mischievous baby, 1 to 3 effectors, a cycle time, a horizon)
-// around one of the project's own problems, run with both shipped
-// strategies. Whatever the outcome, after every cycle
+// (durations, time-outs, effect delays, failures of every mode, hangs,
+// exogenous moves of a third party, 1 to 4 effectors, a cycle time, a
+// horizon) around one of the project's own problems (PDDL and HDDL: the
+// paper's blocks, the one-arm blocks, logistics, depot, transport and the
+// dinner), run with both shipped strategies. Whatever the outcome, after
+// every cycle
 // - the plan is well-formed (blackboard::check_well_formed);
 // - every fact change the world reported reached the blackboard exactly
 //   once and in order: the trace's kObserved events are the effector's fact
 //   observations, and the CWD's live facts are the problem's init with them
 //   applied, which is also the simulated world itself;
 // and at the end a run that claims the goals achieved has them hold in the
-// simulated world, and the same seed gives the same events again.
+// simulated world, the same seed gives the same events again, and the
+// default strategy reaches the goals of every seed whose goals stay
+// reachable: a run that ends without them fails unless an independent
+// ground search (common::forward_search, or common::htn_search for the
+// initial task network) finds no plan from the world as the run left it.
 //
 // The number of seeds: IPEM_PROPERTY_SEEDS in the environment, else fewer
 // under sanitizers (IPEM_TEST_SANITIZED, set by CMake) than in a plain build.
-// IPEM_PROPERTY_VERBOSE=1 prints each seed's world, outcome and time.
+// IPEM_PROPERTY_VERBOSE=1 prints each seed's world, outcome and time;
+// IPEM_PROPERTY_DUMP=N prints the events of seed N's runs.
 
 #include <gtest/gtest.h>
 
@@ -37,10 +44,13 @@
 #include "blackboard/well_formed.h"
 #include "knowledge_sources/registry.h"
 #include "plugins/builtin/builtin_plugins.h"
+#include "plugins/common/forward_search.h"
+#include "plugins/common/htn_search.h"
 #include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
+#include "tests/scheduler/third_parties.h"
 
 namespace ipem::scheduler {
 namespace {
@@ -48,6 +58,10 @@ namespace {
 namespace bb = ipem::blackboard;
 namespace ks = ipem::knowledge_sources;
 namespace fs = std::filesystem;
+using testing::arm_baby_move;
+using testing::baby_move;
+using testing::find_predicate;
+using testing::package_carried;
 
 #ifndef IPEM_TEST_SANITIZED
 #define IPEM_TEST_SANITIZED 0
@@ -62,81 +76,50 @@ fs::path examples() { return fs::path(IPEM_SOURCE_DIR) / "examples"; }
 
 // The problems the worlds are built around. Read once: the simulator keeps
 // the original task, every executive a prepared copy of its own.
+// How a third party may change a problem's world behind the plan's back.
+enum class ThirdParty : std::uint8_t {
+  kNone,
+  kBlocks,     // on/clear: a clear block onto another clear place (the baby)
+  kArm,        // on/on-table/clear/arm-empty: a clear block to or from the table
+  kLogistics,  // at: a package lying somewhere carried to another location
+};
+
 struct BaseProblem {
   std::string name;
   std::shared_ptr<const bb::PlanningTask> task;
   sim::SimulationSettings settings;  // what the world must know (sensing)
-  bool blocks_world = false;         // has on/clear, so the baby can move blocks
+  ThirdParty third_party = ThirdParty::kNone;
 };
 
 const std::vector<BaseProblem>& base_problems() {
   static const std::vector<BaseProblem> problems = [] {
     std::vector<BaseProblem> out;
     const auto read = [&](const std::string& name, const std::string& domain,
-                          const std::string& problem) {
+                          const std::string& problem, ThirdParty third_party) {
       out.push_back(
           BaseProblem{name,
                       std::make_shared<const bb::PlanningTask>(pddl::read_files(
                           examples() / "domains" / domain, examples() / "domains" / problem)),
                       {},
-                      true});
+                      third_party});
     };
-    read("sussman", "blocks/domain.pddl", "blocks/sussman.pddl");
-    read("blocks figure1", "blocks/domain.pddl", "blocks/figure1.pddl");
-    read("typed figure1", "figure1/domain.pddl", "figure1/problem.pddl");
+    read("sussman", "blocks/domain.pddl", "blocks/sussman.pddl", ThirdParty::kBlocks);
+    read("blocks figure1", "blocks/domain.pddl", "blocks/figure1.pddl", ThirdParty::kBlocks);
+    read("typed figure1", "figure1/domain.pddl", "figure1/problem.pddl", ThirdParty::kBlocks);
+    read("one-arm sussman", "blocks-arm/domain.pddl", "blocks-arm/sussman.pddl", ThirdParty::kArm);
+    read("logistics", "logistics/domain.pddl", "logistics/two-cities.pddl", ThirdParty::kLogistics);
+    read("depot", "depot/domain.pddl", "depot/two-crates.pddl", ThirdParty::kNone);
+    read("transport", "transport/domain.hddl", "transport/two-packages.hddl", ThirdParty::kNone);
     // The dinner scenario says what asking Sandy reveals; its other
     // settings are replaced by random ones.
     sim::Scenario dinner = sim::read_scenario(examples() / "scenarios" / "dinner.scenario");
     sim::SimulationSettings sensing;
     for (const auto& [action, settings] : dinner.settings.actions)
       if (!settings.sensed.empty()) sensing.actions[action].sensed = settings.sensed;
-    out.push_back(BaseProblem{"dinner", dinner.task, sensing, false});
+    out.push_back(BaseProblem{"dinner", dinner.task, sensing, ThirdParty::kNone});
     return out;
   }();
   return problems;
-}
-
-std::optional<bb::PredicateId> find_predicate(const bb::Domain& domain, const std::string& name) {
-  for (bb::PredicateId p = 0; p < domain.predicates.size(); ++p)
-    if (domain.symbols.name(domain.predicates[p].name) == name) return p;
-  return std::nullopt;
-}
-
-// The baby moves a clear block from where it stands onto another clear
-// place, in `world` as it would be if nothing else happened: the changes of
-// a physically possible move, or none when there is none.
-std::optional<std::vector<sim::GroundLiteral>> baby_move(const bb::PlanningTask& task,
-                                                         std::set<bb::GroundAtom>& world,
-                                                         std::mt19937_64& random) {
-  const bb::Domain& domain = task.domain;
-  const auto on = find_predicate(domain, "on");
-  const auto clear = find_predicate(domain, "clear");
-  if (!on || !clear) return std::nullopt;
-  std::vector<std::vector<sim::GroundLiteral>> moves;
-  for (const bb::GroundAtom& standing : world) {
-    if (standing.predicate != *on) continue;
-    const bb::ObjectId block = standing.args[0], from = standing.args[1];
-    if (!world.contains(bb::GroundAtom{*clear, {block}})) continue;
-    for (const bb::GroundAtom& free : world) {
-      if (free.predicate != *clear) continue;
-      const bb::ObjectId to = free.args[0];
-      if (to == block || to == from) continue;
-      if (!domain.fits(task.problem.objects[to].types, domain.predicates[*on].parameters[1].type))
-        continue;
-      moves.push_back({{bb::GroundAtom{*on, {block, from}}, false},
-                       {bb::GroundAtom{*clear, {to}}, false},
-                       {bb::GroundAtom{*on, {block, to}}, true},
-                       {bb::GroundAtom{*clear, {from}}, true}});
-    }
-  }
-  if (moves.empty()) return std::nullopt;
-  std::vector<sim::GroundLiteral> chosen =
-      moves[std::uniform_int_distribution<std::size_t>(0, moves.size() - 1)(random)];
-  for (const sim::GroundLiteral& change : chosen)
-    if (!change.positive) world.erase(change.atom);
-  for (const sim::GroundLiteral& change : chosen)
-    if (change.positive) world.insert(change.atom);
-  return chosen;
 }
 
 // One random world around a problem, and how the executive runs in it.
@@ -147,6 +130,10 @@ struct RandomRun {
   sim::Time cycle_time = 0;
   sim::Time horizon = 0;
   std::string description;  // for failure messages
+  // Actions this world never lets end: their time-out comes before their
+  // end, so every execution is cancelled. The goals count as reachable
+  // only without them.
+  std::vector<bb::ActionId> never_completes;
 };
 
 RandomRun make_random_run(std::uint64_t seed) {
@@ -163,7 +150,7 @@ RandomRun make_random_run(std::uint64_t seed) {
   const bb::PlanningTask& task = *run.problem->task;
   run.settings = run.problem->settings;
   run.settings.seed = seed;
-  run.settings.effectors = 1 + pick(3);
+  run.settings.effectors = 1 + pick(4);
   std::ostringstream description;
   description << "seed " << seed << " on " << run.problem->name << ", " << run.settings.effectors
               << " effector(s)";
@@ -175,7 +162,8 @@ RandomRun make_random_run(std::uint64_t seed) {
     shortest = std::min(shortest, settings.duration);
     // Mostly a time-out after the end; sometimes before it, so that only
     // the time-out ends the step and the execution is cancelled.
-    settings.timeout = settings.duration * (pick(8) == 0 ? uniform(0.5, 0.95) : uniform(1.1, 3));
+    settings.timeout = settings.duration * (pick(16) == 0 ? uniform(0.5, 0.95) : uniform(1.1, 3));
+    if (settings.timeout < settings.duration) run.never_completes.push_back(action);
     // Some effects land early (the pick-up of Figure 1): in the second half
     // of the move, after the baby's events below.
     for (std::uint32_t effect = 0; effect < task.domain.actions[action].effects.size(); ++effect)
@@ -213,24 +201,39 @@ RandomRun make_random_run(std::uint64_t seed) {
     run.settings.failures.push_back(std::move(rule));
   }
 
-  // The baby: up to two moves, each possible in the world the previous left,
-  // before any execution has landed an effect.
-  if (run.problem->blocks_world) {
+  // The third party: up to two changes, each possible in the world the
+  // previous one left, before any execution has landed an effect.
+  if (run.problem->third_party != ThirdParty::kNone) {
     std::set<bb::GroundAtom> world(task.problem.init.begin(), task.problem.init.end());
     const int moves = static_cast<int>(pick(3));
     sim::Time at = 0;
     for (int i = 0; i < moves; ++i) {
       at = uniform(at, 0.45 * shortest);
-      if (auto changes = baby_move(task, world, random))
-        run.settings.events.push_back(sim::ScheduledEvent{at, std::move(*changes)});
+      std::optional<std::vector<sim::GroundLiteral>> changes;
+      switch (run.problem->third_party) {
+        case ThirdParty::kBlocks:
+          changes = baby_move(task, world, random);
+          break;
+        case ThirdParty::kArm:
+          changes = arm_baby_move(task, world, random);
+          break;
+        case ThirdParty::kLogistics:
+          changes = package_carried(task, world, random);
+          break;
+        case ThirdParty::kNone:
+          break;
+      }
+      if (changes) run.settings.events.push_back(sim::ScheduledEvent{at, std::move(*changes)});
     }
-    description << ", " << run.settings.events.size() << " baby move(s)";
+    description << ", " << run.settings.events.size() << " third-party change(s)";
   }
 
   run.policy = pick(2) == 0 ? BacktrackPolicy::kAfresh : BacktrackPolicy::kCarryOn;
   const double cycle_times[] = {0, 0, 0.05, 0.2};
   run.cycle_time = cycle_times[pick(4)];
-  run.horizon = uniform(40, 90);
+  // Far enough for every plan of these problems, hangs and repairs
+  // included: a run ends at its goals, not at the horizon.
+  run.horizon = uniform(300, 400);
   description << ", " << to_string(run.policy) << ", cycle time " << run.cycle_time << ", horizon "
               << run.horizon;
   run.description = description.str();
@@ -289,12 +292,56 @@ std::string describe_atoms(const bb::PlanningTask& task, const std::set<bb::Grou
   return out;
 }
 
+// Whether an independent ground search finds a plan for the goals (and,
+// for an HTN problem, the initial task network) from `world`: the state
+// space planner for PDDL, the progression HTN planner for HDDL, both only
+// on their own budget of states.
+bool goals_reachable(const bb::PlanningTask& prepared, const std::set<bb::GroundAtom>& world,
+                     const RandomRun& run) {
+  // The actions that never end in this world need what never holds, and
+  // what sensing reveals is the world's to say: an Ivar takes the object
+  // the world answers, not one the search would like.
+  bb::PlanningTask task = prepared;
+  for (const auto& [action, settings] : run.settings.actions)
+    for (const auto& [parameter, object] : settings.sensed)
+      task.domain.actions[action].precondition.equalities.push_back(
+          bb::Equality{bb::Term::parameter(parameter), bb::Term::constant(object), true});
+  const std::vector<bb::ActionId>& never_completes = run.never_completes;
+  if (!never_completes.empty()) {
+    const auto never = static_cast<bb::PredicateId>(task.domain.predicates.size());
+    task.domain.predicates.push_back(bb::Predicate{task.domain.symbols.intern("never"), {}});
+    for (const bb::ActionId action : never_completes)
+      task.domain.actions[action].precondition.literals.push_back(
+          bb::Literal{bb::Atom{never, {}}, true});
+  }
+  const std::vector<bb::GroundAtom> state(world.begin(), world.end());
+  const bb::Problem& problem = task.problem;
+  const auto limits = plugins::common::ForwardSearchLimits::at_most(200000, 0);
+  using Outcome = plugins::common::ForwardSearchResult::Outcome;
+  if (!problem.goal_parameters.empty()) {
+    const plugins::common::LiftedGoal goal{problem.goal_parameters, &problem.goal};
+    return plugins::common::forward_search(task, state, goal, limits).outcome == Outcome::kFound;
+  }
+  std::vector<plugins::common::GroundGoal> goals;
+  for (const bb::Literal& literal : problem.goal.literals) {
+    plugins::common::GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
+    for (const bb::Term& term : literal.atom.args) goal.atom.args.push_back(term.index);
+    goals.push_back(std::move(goal));
+  }
+  if (problem.has_htn)
+    return plugins::common::htn_search(task, state, goals, limits).outcome == Outcome::kFound;
+  return plugins::common::forward_search(task, state, goals, limits).outcome == Outcome::kFound;
+}
+
 // What a run did, as far as determinism is concerned.
 struct RunRecord {
   ExecutionResult result;
   std::vector<std::string> events;    // kind, time, cycle and text of each
   std::vector<std::uint64_t> cycles;  // the cycle of each event
   bool invariants_held = true;
+  // A run that did not reach its goals: whether they were still reachable
+  // from the world it left.
+  bool goals_reachable_at_end = false;
 };
 
 // Runs the executive with `strategy_name` in the world `run` describes,
@@ -335,13 +382,13 @@ RunRecord run_and_check(const RandomRun& run, const std::string& strategy_name) 
   options.policy = run.policy;
   options.cycle_time = run.cycle_time;
   options.horizon = run.horizon;
-  // A step limit, so that a run is the same every time; and, as a safety
-  // net, a time limit: a search that wanders in the blocks world can take a
-  // tenth of a second per cycle after a hundred cycles (best-first, the
-  // blocks-world figure1 problem with baby moves). A run that hits it is compared
-  // for determinism only over the cycles both runs completed.
-  options.budget.cycles = 300;
-  options.budget.time = std::chrono::duration<double>(IPEM_TEST_SANITIZED ? 4.0 : 0.5);
+  // A step limit, so that a run is the same every time (the successful
+  // runs of these worlds take at most about 150 cycles), and a time limit
+  // only as a safety net, far above what a run takes even on a loaded
+  // machine. A run that hits it is compared for determinism only over the
+  // cycles both runs completed.
+  options.budget.cycles = 600;
+  options.budget.time = std::chrono::duration<double>(IPEM_TEST_SANITIZED ? 120.0 : 30.0);
   options.on_event = [&](const TraceEvent& event) {
     std::ostringstream line;
     line << to_string(event.kind) << " " << event.time << " #" << event.cycle << " " << event.text;
@@ -378,6 +425,9 @@ RunRecord run_and_check(const RandomRun& run, const std::string& strategy_name) 
   Executive executive(task, std::move(sources), handle, effector, std::move(options));
   record.result = executive.run();
   const ExecutionResult& result = record.result;
+  if (const char* dump = std::getenv("IPEM_PROPERTY_DUMP");
+      dump && run.description.starts_with("seed " + std::string(dump) + " "))
+    for (const std::string& line : record.events) std::cout << line << "\n";
   std::ostringstream end;
   end << "done " << to_string(result.outcome) << " " << result.time << " " << result.cycles << " "
       << result.executions << " " << result.observations << " " << result.restarts << " "
@@ -389,6 +439,8 @@ RunRecord run_and_check(const RandomRun& run, const std::string& strategy_name) 
   if (result.observations != observed.size())
     broken("the result counts " + std::to_string(result.observations) +
            " observations, the trace " + std::to_string(observed.size()));
+  if (result.outcome != ExecutionOutcome::kGoalsAchieved)
+    record.goals_reachable_at_end = goals_reachable(task, simulator.world().atoms(), run);
   if (result.outcome == ExecutionOutcome::kGoalsAchieved &&
       !goal_holds(original, simulator.world()))
     broken("the goals were reported achieved but do not hold in the world:" +
@@ -408,6 +460,8 @@ TEST_P(ExecutiveProperty, InvariantsHoldInRandomWorlds) {
   const std::string strategy = GetParam();
   const int seeds = seed_count();
   int achieved = 0;
+  std::vector<int> missed;
+  std::string missed_text;
   std::map<ExecutionOutcome, int> outcomes;
   for (int seed = 0; seed < seeds; ++seed) {
     const RandomRun run = make_random_run(static_cast<std::uint64_t>(seed));
@@ -416,6 +470,11 @@ TEST_P(ExecutiveProperty, InvariantsHoldInRandomWorlds) {
     const std::chrono::duration<double> took = std::chrono::steady_clock::now() - started;
     ++outcomes[first.result.outcome];
     if (first.result.outcome == ExecutionOutcome::kGoalsAchieved) ++achieved;
+    if (first.goals_reachable_at_end) {
+      missed.push_back(seed);
+      missed_text += "\n  " + run.description + ": " +
+                     std::string(to_string(first.result.outcome)) + ", " + first.result.message;
+    }
     // Determinism: the same seed again gives the same events.
     const RunRecord second = run_and_check(run, strategy);
     if (!ended_by_the_clock(first) && !ended_by_the_clock(second)) {
@@ -444,9 +503,12 @@ TEST_P(ExecutiveProperty, InvariantsHoldInRandomWorlds) {
   for (const auto& [outcome, count] : outcomes)
     summary << " " << to_string(outcome) << ": " << count;
   std::cout << "[ " << strategy << " ] " << seeds << " seeds;" << summary.str() << "\n";
-  // Runs that all end unreachable or at a limit would check the invariants
-  // on plans that never execute much; a fair share must succeed.
-  EXPECT_GE(achieved, std::max(1, seeds / 4)) << summary.str();
+  // Every seed whose goals stay reachable reaches them with the default
+  // strategy; the paper's depth-first one must reach a fair share.
+  if (strategy == "best-first")
+    EXPECT_EQ(missed.size(), 0u) << "goals still reachable but not reached:" << missed_text;
+  else
+    EXPECT_GE(achieved, std::max(1, seeds / 4)) << summary.str();
 }
 
 // After `ask` has run, the executive settles its Ivar and the range from
