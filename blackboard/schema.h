@@ -26,11 +26,14 @@ struct SourceLocation {
   std::uint32_t column = 0;
 };
 
-// A type of the hierarchy. `object` is always TypeId 0 and the root; a type
-// declared under `(either a b)` has several parents.
+// A type of the hierarchy. `object` is always TypeId 0 and the root. Types
+// form a DAG: a type declared under `(either a b)`, or declared again under
+// another parent (`truck - vehicle  truck - machine`), has several parents,
+// and an object of a type is of all its ancestors (subtype_closure).
 struct Type {
   Symbol name = 0;
   std::vector<TypeId> parents;
+  std::string spelling{};  // as declared; see Domain::name_of
 };
 
 // The type of a parameter or object: one type, or several under `either`.
@@ -45,6 +48,7 @@ struct Object {
   Symbol name = 0;
   std::vector<TypeId> types;  // declared types; an object may be declared twice
   SourceLocation location;
+  std::string spelling{};  // as declared; see Domain::name_of
 };
 
 struct Parameter {
@@ -69,6 +73,7 @@ struct Term {
 struct Predicate {
   Symbol name = 0;
   std::vector<Parameter> parameters;
+  std::string spelling{};  // as declared; see Domain::name_of
 };
 
 struct Atom {
@@ -108,6 +113,7 @@ struct ActionSchema {
   std::vector<Literal> effects;
   std::vector<std::uint32_t> ivars;  // parameter indices, ascending
   SourceLocation location;
+  std::string spelling{};  // as declared; see Domain::name_of
 };
 
 // An HDDL abstract task: a name and parameters, achieved by methods.
@@ -116,6 +122,7 @@ struct CompoundTask {
   std::vector<Parameter> parameters;
   std::vector<MethodId> methods;  // methods whose :task is this task
   SourceLocation location;
+  std::string spelling{};  // as declared; see Domain::name_of
 };
 
 // A call of a primitive action or of a compound task with arguments, as it
@@ -152,6 +159,7 @@ struct Method {
   Condition precondition;
   TaskNetwork network;  // network.parameters is empty: terms index `parameters`
   SourceLocation location;
+  std::string spelling{};  // as declared; see Domain::name_of
 };
 
 // Requirement flags; the reader refuses every requirement not listed here.
@@ -170,7 +178,7 @@ struct Requirements {
 };
 
 struct Domain {
-  std::string name;
+  std::string name;  // as written; compared case-insensitively
   SourceLocation location;
   SymbolTable symbols;
   Requirements requirements;
@@ -182,6 +190,16 @@ struct Domain {
   std::vector<Method> methods;
 
   bool is_hierarchical() const { return !tasks.empty() || !methods.empty(); }
+
+  // The name output prints for a declaration (a Type, Object, Predicate,
+  // ActionSchema, CompoundTask or Method): as that declaration spells it,
+  // which may differ from another kind's declaration of the same folded
+  // name (type `Truck`, object `truck`). One built in code without a
+  // spelling prints its symbol's (SymbolTable::name).
+  template <class Declaration>
+  const std::string& name_of(const Declaration& declaration) const {
+    return declaration.spelling.empty() ? symbols.name(declaration.name) : declaration.spelling;
+  }
   // True when `sub` is `super` or below it in the type hierarchy.
   bool is_subtype(TypeId sub, TypeId super) const;
   // True when an object with `types` fits `spec`.
@@ -202,8 +220,8 @@ struct GroundAtom {
 };
 
 struct Problem {
-  std::string name;
-  std::string domain_name;
+  std::string name;         // as written
+  std::string domain_name;  // as written in (:domain NAME)
   SourceLocation location;
   std::vector<Object> objects;  // the domain's constants first, then :objects
   std::vector<GroundAtom> init;

@@ -15,8 +15,19 @@ Symbol SymbolTable::intern(std::string_view name) {
   auto it = index_.find(folded);
   if (it != index_.end()) return it->second;
   const auto symbol = static_cast<Symbol>(names_.size());
-  names_.push_back(folded);
+  names_.emplace_back(name);
+  keys_.push_back(folded);
+  declared_.push_back(false);
   index_.emplace(std::move(folded), symbol);
+  return symbol;
+}
+
+Symbol SymbolTable::declare(std::string_view name) {
+  const Symbol symbol = intern(name);
+  if (!declared_[symbol]) {
+    names_[symbol] = std::string(name);
+    declared_[symbol] = true;
+  }
   return symbol;
 }
 

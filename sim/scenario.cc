@@ -375,7 +375,8 @@ void SettingsReader::check_delays() const {
 
 }  // namespace
 
-Scenario read_scenario_text(std::string_view text, const std::filesystem::path& as_file) {
+Scenario read_scenario_text(std::string_view text, const std::filesystem::path& as_file,
+                            const pddl::ReadOptions& options) {
   const Source source(as_file.string());
   expect_define(source, text);
   const pddl::Node root = pddl::parse_document(text, source.file());
@@ -434,8 +435,9 @@ Scenario read_scenario_text(std::string_view text, const std::filesystem::path& 
   const std::string problem_text =
       read_named_file(source, *problem, scenario.problem_file, "problem");
   // The domain's and problem's own errors pass through: they name their file.
-  auto task = std::make_shared<bb::PlanningTask>(pddl::read_strings(
-      domain_text, problem_text, scenario.domain_file.string(), scenario.problem_file.string()));
+  auto task = std::make_shared<bb::PlanningTask>(
+      pddl::read_strings(domain_text, problem_text, scenario.domain_file.string(),
+                         scenario.problem_file.string(), options));
   scenario.task = task;
 
   SimulationSettings& settings = scenario.settings;
@@ -475,7 +477,7 @@ Scenario read_scenario_text(std::string_view text, const std::filesystem::path& 
   return scenario;
 }
 
-Scenario read_scenario(const std::filesystem::path& file) {
+Scenario read_scenario(const std::filesystem::path& file, const pddl::ReadOptions& options) {
   std::string text;
   try {
     text = pddl::read_text_file(file);
@@ -488,7 +490,7 @@ Scenario read_scenario(const std::filesystem::path& file) {
     }
     throw pddl::ReadError(std::move(diagnostic));
   }
-  return read_scenario_text(text, file);
+  return read_scenario_text(text, file, options);
 }
 
 }  // namespace ipem::sim

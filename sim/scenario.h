@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 
+#include "blackboard/pddl/reader.h"
 #include "blackboard/schema.h"
 #include "sim/effector.h"
 #include "sim/settings.h"
@@ -47,11 +48,13 @@ struct Scenario {
 
 // Reads `file`. Throws pddl::ReadError: for the scenario's own mistakes at
 // their place in `file`; for the domain's or problem's, their own error,
-// which names their file.
-Scenario read_scenario(const std::filesystem::path& file);
+// which names their file. `options` are how the domain and problem are read
+// (their warnings, such as a problem naming another domain, go there).
+Scenario read_scenario(const std::filesystem::path& file, const pddl::ReadOptions& options = {});
 
 // The same from text in memory, as if read from `as_file`: relative domain
 // and problem paths are resolved against its folder, and messages name it.
-Scenario read_scenario_text(std::string_view text, const std::filesystem::path& as_file);
+Scenario read_scenario_text(std::string_view text, const std::filesystem::path& as_file,
+                            const pddl::ReadOptions& options = {});
 
 }  // namespace ipem::sim

@@ -90,6 +90,7 @@ Term BodyReader::term(const Node& node) const {
   if (is_keyword(node))
     source_.fail(node, "expected a variable or a " + std::string(scope_.object_word) + ", found " +
                            describe(node));
+  if (node.text == "?") source_.fail(node, "expected a variable name after '?'");
   if (is_variable(node)) {
     if (scope_.parameters == nullptr)
       source_.fail(node, "variables are not allowed " + std::string(scope_.place) + ", found " +
@@ -154,8 +155,7 @@ Atom BodyReader::atom(const Node& list) const {
   Atom atom;
   atom.predicate = *id;
   const auto& predicate = domain_.predicates[*id];
-  check_arguments(list, "predicate", domain_.symbols.name(predicate.name), predicate.parameters,
-                  atom.args);
+  check_arguments(list, "predicate", domain_.name_of(predicate), predicate.parameters, atom.args);
   return atom;
 }
 
@@ -262,7 +262,7 @@ TaskCall BodyReader::task_call(const Node& list, bool allow_primitive) const {
     call.kind = TaskCall::Kind::kCompound;
     call.index = *task;
     const auto& t = domain_.tasks[*task];
-    check_arguments(list, "task", domain_.symbols.name(t.name), t.parameters, call.args);
+    check_arguments(list, "task", domain_.name_of(t), t.parameters, call.args);
     return call;
   }
   const auto action = DomainIndex::find(index_.actions, domain_.symbols, head.text);
@@ -275,7 +275,7 @@ TaskCall BodyReader::task_call(const Node& list, bool allow_primitive) const {
   call.kind = TaskCall::Kind::kPrimitive;
   call.index = *action;
   const auto& a = domain_.actions[*action];
-  check_arguments(list, "action", domain_.symbols.name(a.name), a.parameters, call.args);
+  check_arguments(list, "action", domain_.name_of(a), a.parameters, call.args);
   return call;
 }
 

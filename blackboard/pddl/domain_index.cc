@@ -54,9 +54,9 @@ TypeSpec resolve_type(const Source& source, const Domain& domain, const DomainIn
 }
 
 std::string type_name(const Domain& domain, const std::vector<TypeId>& types) {
-  if (types.size() == 1) return domain.symbols.name(domain.types[types[0]].name);
+  if (types.size() == 1) return domain.name_of(domain.types[types[0]]);
   std::string out = "(either";
-  for (TypeId t : types) out += " " + domain.symbols.name(domain.types[t].name);
+  for (TypeId t : types) out += " " + domain.name_of(domain.types[t]);
   return out + ")";
 }
 

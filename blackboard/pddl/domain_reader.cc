@@ -106,38 +106,47 @@ void read_header(const Source& source, const Node& root, Domain& domain) {
     source.fail(header.children.size() < 2 ? header.end : header.children[2].position,
                 "expected '(domain NAME)', found " + describe(header));
   expect_name(source, header.children[1], "a domain name");
-  domain.name = blackboard::SymbolTable::fold(header.children[1].text);
+  domain.name = header.children[1].text;
   domain.location = source.location(header.children[1]);
 }
 
-// Types first named as a parent are declared implicitly (below `object`);
-// declaring a type twice on the left of '-' is an error.
+// Types first named as a parent are declared implicitly (below `object`).
+// Types form a DAG: a type declared again adds the parents of the new
+// declaration to those it has (IPC 2020's UM-Translog writes
+// `Regular_Truck - Regular_Vehicle  Regular_Truck - Truck` on purpose), and
+// only a cycle is refused. `object` stands in for "no parent" and is dropped
+// once a type has another parent, which already lies below `object`.
 void read_types(DomainContext& c, const Node& section) {
   Domain& d = c.domain;
   std::vector<bool> explicit_type(d.types.size(), false);
-  auto get_or_create = [&](const Node& name) -> TypeId {
+  // Where each (type, parent) edge was first written, for the cycle message.
+  std::unordered_map<std::uint64_t, Position> edge_declared_at;
+  auto get_or_create = [&](const Node& name, bool declaring) -> TypeId {
     expect_name(c.source, name, "a type name");
     if (is_reserved_word(name))
       c.source.fail(name, "expected a type name, found " + describe(name));
-    const Symbol symbol = d.symbols.intern(name.text);
-    if (auto it = c.index.types.find(symbol); it != c.index.types.end()) return it->second;
+    const Symbol symbol = declaring ? d.symbols.declare(name.text) : d.symbols.intern(name.text);
+    if (auto it = c.index.types.find(symbol); it != c.index.types.end()) {
+      if (declaring && !explicit_type[it->second]) d.types[it->second].spelling = name.text;
+      return it->second;
+    }
     const auto id = static_cast<TypeId>(d.types.size());
-    d.types.push_back(Type{symbol, {}});
+    d.types.push_back(Type{symbol, {}, name.text});
     explicit_type.push_back(false);
     c.index.types.emplace(symbol, id);
     return id;
   };
 
   for (const TypedName& entry : read_typed_list(c.source, section, 1, false)) {
-    const TypeId id = get_or_create(*entry.name);
+    const TypeId id = get_or_create(*entry.name, true);
     std::vector<TypeId> parents;
     if (entry.type != nullptr && entry.type->is_atom()) {
-      parents.push_back(get_or_create(*entry.type));
+      parents.push_back(get_or_create(*entry.type, false));
     } else if (entry.type != nullptr) {
       if (entry.type->children.size() < 2)
         c.source.fail(entry.type->end, "expected a type name in 'either', found ')'");
       for (std::size_t i = 1; i < entry.type->children.size(); ++i) {
-        const TypeId parent = get_or_create(entry.type->children[i]);
+        const TypeId parent = get_or_create(entry.type->children[i], false);
         if (std::find(parents.begin(), parents.end(), parent) == parents.end())
           parents.push_back(parent);
       }
@@ -148,26 +157,45 @@ void read_types(DomainContext& c, const Node& section) {
       continue;
     }
     const Symbol symbol = d.types[id].name;
-    if (explicit_type[id])
-      c.source.fail(*entry.name, "duplicate type " + describe(*entry.name) + " (first defined at " +
-                                     at(c.type_declared_at.at(symbol)) + ")");
     explicit_type[id] = true;
     c.type_declared_at.emplace(symbol, entry.name->position);
-    d.types[id].parents = parents.empty() ? std::vector<TypeId>{0} : parents;
+    if (parents.empty()) parents.push_back(0);
+    std::vector<TypeId>& have = d.types[id].parents;
+    for (TypeId parent : parents) {
+      edge_declared_at.emplace(std::uint64_t{id} << 32 | parent, entry.name->position);
+      if (std::find(have.begin(), have.end(), parent) == have.end()) have.push_back(parent);
+    }
   }
-  for (TypeId t = 1; t < d.types.size(); ++t)
-    if (d.types[t].parents.empty()) d.types[t].parents = {0};
+  for (TypeId t = 1; t < d.types.size(); ++t) {
+    std::vector<TypeId>& parents = d.types[t].parents;
+    if (parents.size() > 1) std::erase(parents, TypeId{0});
+    if (parents.empty()) parents = {0};
+  }
 
   std::vector<std::pair<std::size_t, std::size_t>> edges;
   for (TypeId t = 0; t < d.types.size(); ++t)
     for (TypeId p : d.types[t].parents)
       if (t != 0) edges.emplace_back(t, p);
   if (auto cycle = find_cycle(d.types.size(), edges)) {
+    // Reported where the cycle was closed, the last-written of its edges
+    // (for a cycle made by a second parent, that declaration), and told
+    // from there.
+    auto declared_at = [&](std::size_t e) {
+      return edge_declared_at.at(std::uint64_t{edges[e].first} << 32 |
+                                 static_cast<std::uint64_t>(edges[e].second));
+    };
+    std::size_t closing = 0;
+    for (std::size_t k = 1; k < cycle->size(); ++k) {
+      const Position p = declared_at((*cycle)[k]);
+      const Position q = declared_at((*cycle)[closing]);
+      if (p.line > q.line || (p.line == q.line && p.column > q.column)) closing = k;
+    }
     std::string text;
-    for (std::size_t e : *cycle) text += d.symbols.name(d.types[edges[e].first].name) + " - ";
-    const TypeId first = static_cast<TypeId>(edges[cycle->front()].first);
-    text += d.symbols.name(d.types[first].name);
-    c.source.fail(c.type_declared_at.at(d.types[first].name), "cyclic type hierarchy: " + text);
+    for (std::size_t k = 0; k < cycle->size(); ++k)
+      text += d.name_of(d.types[edges[(*cycle)[(closing + k) % cycle->size()]].first]) + " - ";
+    text += d.name_of(d.types[edges[(*cycle)[closing]].first]);
+    const Position closed_at = declared_at((*cycle)[closing]);
+    c.source.fail(closed_at, "cyclic type hierarchy: " + text);
   }
 }
 
@@ -176,14 +204,15 @@ void read_constants(DomainContext& c, const Node& section) {
   for (const TypedName& entry : read_typed_list(c.source, section, 1, false)) {
     if (entry.type != nullptr && entry.type->is_list())
       c.source.fail(*entry.type, "unsupported construct 'either' in an object declaration");
-    const Symbol symbol = d.symbols.intern(entry.name->text);
+    const Symbol symbol = d.symbols.declare(entry.name->text);
     if (auto it = c.index.constants.find(symbol); it != c.index.constants.end())
       c.source.fail(*entry.name, "duplicate constant " + describe(*entry.name) +
                                      " (first defined at " + at(d.constants[it->second].location) +
                                      ")");
     const auto type = resolve_type(c.source, d, c.index, entry.type);
     c.index.constants.emplace(symbol, static_cast<std::uint32_t>(d.constants.size()));
-    d.constants.push_back(Object{symbol, type.alternatives, c.source.location(*entry.name)});
+    d.constants.push_back(
+        Object{symbol, type.alternatives, c.source.location(*entry.name), entry.name->text});
   }
 }
 
@@ -198,11 +227,11 @@ void read_predicates(DomainContext& c, const Node& section) {
     expect_name(c.source, name, "a predicate name");
     if (is_reserved_word(name))
       c.source.fail(name, describe(name) + " is a reserved word and cannot name a predicate");
-    const Symbol symbol = d.symbols.intern(name.text);
+    const Symbol symbol = d.symbols.declare(name.text);
     if (c.index.predicates.count(symbol))
       c.source.fail(name, "duplicate predicate " + describe(name) + " (first defined at " +
                               at(c.predicate_declared_at.at(symbol)) + ")");
-    Predicate predicate{symbol, read_parameters(c.source, d, c.index, item, &c)};
+    Predicate predicate{symbol, read_parameters(c.source, d, c.index, item, &c), name.text};
     c.predicate_declared_at.emplace(symbol, name.position);
     c.index.predicates.emplace(symbol, static_cast<std::uint32_t>(d.predicates.size()));
     d.predicates.push_back(std::move(predicate));

@@ -68,7 +68,12 @@ Token Lexer::next() {
     advance();
   } else {
     token.kind = Token::Kind::kAtom;
-    while (offset_ < text_.size() && !ends_atom(static_cast<unsigned char>(text_[offset_])))
+    // `?` cannot occur inside a name, so `(aircraft?a)`, which IPC domains
+    // contain, is the name `aircraft` and the variable `?a`. A quoted word
+    // (a scenario's file name) is no name and keeps its `?`.
+    const bool quoted = c == '"';
+    while (offset_ < text_.size() && !ends_atom(static_cast<unsigned char>(text_[offset_])) &&
+           (quoted || offset_ == start || text_[offset_] != '?'))
       advance();
   }
   token.text = text_.substr(start, offset_ - start);

@@ -26,8 +26,9 @@ struct Token {
 // Splits text into parentheses and atoms, skipping white space and `;`
 // comments. An atom is any run of other printable bytes, so names, `?x`,
 // `:keyword`, `-`, `<` and numbers all arrive the same way and the readers
-// decide what they mean. Control bytes are refused: they only occur in files
-// that are not PDDL text at all.
+// decide what they mean; a `?` after an atom's first byte starts the next
+// atom (`name?x` is `name` and `?x`: no name contains `?`). Control bytes are refused: they only
+// occur in files that are not PDDL text at all.
 class Lexer {
  public:
   // `file` names the text in error messages; `text` must outlive the lexer

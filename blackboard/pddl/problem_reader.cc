@@ -89,7 +89,7 @@ void read_header(const Source& source, const Node& root, Problem& problem) {
   if (!header.is_headed("problem") || header.children.size() != 2)
     source.fail(header, "expected '(problem NAME)', found " + describe(header));
   expect_name(source, header.children[1], "a problem name");
-  problem.name = blackboard::SymbolTable::fold(header.children[1].text);
+  problem.name = header.children[1].text;
   problem.location = source.location(header.children[1]);
 }
 
@@ -99,16 +99,18 @@ void check_domain_name(const Source& source, const Domain& domain, const Node& s
     source.fail(section, "expected '(:domain NAME)', found " + describe(section));
   const Node& name = section.children[1];
   expect_name(source, name, "a domain name");
-  problem.domain_name = blackboard::SymbolTable::fold(name.text);
-  if (problem.domain_name == domain.name) return;
+  problem.domain_name = name.text;
+  using blackboard::SymbolTable;
+  if (SymbolTable::fold(problem.domain_name) == SymbolTable::fold(domain.name)) return;
   std::string message = "problem is for domain " + quote(problem.domain_name) +
                         ", but the domain is " + quote(domain.name);
-  // IPC 2020 HTN files often name a stand-in domain (transport-po says
-  // `domain_htn`), so the error tells how to read such a pair anyway.
-  if (!options.allow_domain_mismatch)
-    source.fail(name, message + " (--allow-domain-mismatch reads it anyway)");
+  // Every competition tool reads such a pair (IPC 2020's HTN problems often
+  // name a stand-in: transport-po says `domain_htn`), so only a caller that
+  // asks for strictness is refused.
+  if (options.strict_domain_name) source.fail(name, message + " (refused under --strict)");
   if (options.warnings != nullptr)
-    options.warnings->push_back(source.diagnostic(name.position, std::move(message)));
+    options.warnings->push_back(
+        source.diagnostic(name.position, message + " (read anyway; --strict refuses it)"));
 }
 
 // Objects that repeat a domain constant add their types to it (so a problem
@@ -120,7 +122,7 @@ void read_objects(const Source& source, Domain& domain, const DomainIndex& index
     if (entry.type != nullptr && entry.type->is_list())
       source.fail(*entry.type, "unsupported construct 'either' in an object declaration");
     const auto type = resolve_type(source, domain, index, entry.type);
-    const Symbol symbol = domain.symbols.intern(entry.name->text);
+    const Symbol symbol = domain.symbols.declare(entry.name->text);
     if (auto it = object_index.find(symbol); it != object_index.end()) {
       Object& object = problem.objects[it->second];
       if (it->second >= domain.constants.size() || listed.count(it->second))
@@ -133,7 +135,8 @@ void read_objects(const Source& source, Domain& domain, const DomainIndex& index
       continue;
     }
     object_index.emplace(symbol, static_cast<std::uint32_t>(problem.objects.size()));
-    problem.objects.push_back(Object{symbol, type.alternatives, source.location(*entry.name)});
+    problem.objects.push_back(
+        Object{symbol, type.alternatives, source.location(*entry.name), entry.name->text});
   }
 }
 

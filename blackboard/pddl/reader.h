@@ -18,11 +18,11 @@ namespace ipem::pddl {
 
 // How lenient to be, and where to put warnings.
 struct ReadOptions {
-  // Accept a problem whose `(:domain NAME)` differs from the domain's name,
-  // reporting it as a warning instead. Off by default because a mismatch is
-  // usually the wrong file; on for collections known to be sloppy (IPC
-  // 2020's partial-order Transport problems name `domain_htn`).
-  bool allow_domain_mismatch = false;
+  // Refuse a problem whose `(:domain NAME)` differs from the domain's name.
+  // Off by default: such a pair is read with a warning, as every competition
+  // tool reads it (IPC 2020's Transport problems name `domain_htn` for the
+  // domain `transport`); `--strict` turns it on.
+  bool strict_domain_name = false;
   // Receives warnings (findings that do not stop reading) when not null.
   std::vector<Diagnostic>* warnings = nullptr;
 };

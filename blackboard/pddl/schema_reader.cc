@@ -27,7 +27,7 @@ Symbol read_schema_name(DomainContext& c, const Node& form, std::string_view kin
   expect_name(c.source, name, std::string(kind) + " name");
   if (is_reserved_word(name))
     c.source.fail(name, describe(name) + " is a reserved word and cannot be a name");
-  return c.domain.symbols.intern(name.text);
+  return c.domain.symbols.declare(name.text);
 }
 
 Scope schema_scope(const DomainContext& c, const std::vector<blackboard::Parameter>& parameters) {
@@ -47,6 +47,7 @@ void read_task_declaration(DomainContext& c, const Node& form) {
   CompoundTask task;
   task.name = symbol;
   task.location = c.source.location(name);
+  task.spelling = name.text;
   if (values[0]) task.parameters = read_parameters(c.source, c.domain, c.index, *values[0].value);
   c.index.tasks.emplace(symbol, static_cast<std::uint32_t>(c.domain.tasks.size()));
   c.domain.tasks.push_back(std::move(task));
@@ -70,6 +71,7 @@ void read_action(DomainContext& c, const Node& form) {
   ActionSchema action;
   action.name = symbol;
   action.location = c.source.location(name);
+  action.spelling = name.text;
   action.parameters = read_parameters(c.source, c.domain, c.index, *values[0].value);
 
   if (values[1]) {
@@ -93,7 +95,7 @@ void read_action(DomainContext& c, const Node& form) {
   }
 
   const BodyReader body(c.source, c.domain, c.index, schema_scope(c, action.parameters));
-  const std::string action_name = c.domain.symbols.name(symbol);
+  const std::string action_name = action.spelling;
   if (values[2])
     action.precondition = body.condition(*values[2].value, {&action.ivars, action_name});
   if (values[3]) action.effects = body.effects(*values[3].value);
@@ -119,6 +121,7 @@ void read_method(DomainContext& c, const Node& form) {
   Method method;
   method.name = symbol;
   method.location = c.source.location(name);
+  method.spelling = name.text;
   method.parameters = read_parameters(c.source, c.domain, c.index, *values[0].value);
   const BodyReader body(c.source, c.domain, c.index, schema_scope(c, method.parameters));
   method.task = body.task_call(*values[1].value, false);

@@ -177,6 +177,7 @@ std::vector<TypedName> read_typed_list(const Source& source, const Node& list, s
       untyped_from = entries.size();
       continue;
     }
+    if (item.is("?")) source.fail(item, "expected a variable name after '?'");
     if (variables) {
       if (!is_variable(item)) source.fail(item, "expected a variable, found " + describe(item));
     } else {

@@ -8,5 +8,6 @@ ipem_add_test(pddl_tests
     goal_exists_test.cc
     refusal_test.cc
     robustness_test.cc
+    lenient_reading_test.cc
     benchmarks_test.cc
   LIBS ipem_pddl)

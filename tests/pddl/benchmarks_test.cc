@@ -49,10 +49,11 @@ TEST_P(SharedBenchmark, EveryProblemParsesAndChecks) {
   ASSERT_FALSE(problems.empty());
   std::sort(problems.begin(), problems.end());
 
-  // IPC 2020's partial-order Transport problems say (:domain domain_htn);
-  // the mismatch is accepted here and must show up as a warning.
+  // IPC 2020's Transport problems say (:domain domain_htn); the mismatch
+  // is read by default and must show up as a warning.
   std::vector<Diagnostic> warnings;
-  const ReadOptions options{true, &warnings};
+  ReadOptions options;
+  options.warnings = &warnings;
   blackboard::Domain domain;
   ASSERT_NO_THROW(domain = read_domain_file(domains[0], options)) << domains[0];
   // Logistics declares `(in ?obj ?obj)`: harmless, and only a warning.

@@ -138,8 +138,11 @@ TEST(DomainReader, IsCaseInsensitiveAndToleratesUndeclaredSupportedRequirements)
         :PRECONDITION (AND (on ?a ?B) (NOT (= ?A ?b)) (not (ON ?b ?a)))
         :EFFECT (AND (NOT (on ?A ?b)) (On ?B ?A))))
   )");
-  EXPECT_EQ(d.name, "sloppy");
-  EXPECT_EQ(name_of(d, d.actions[0].name), "swap");
+  // Read case-insensitively, printed as declared.
+  EXPECT_EQ(d.name, "Sloppy");
+  EXPECT_EQ(name_of(d, d.actions[0].name), "Swap");
+  EXPECT_EQ(d.name_of(d.predicates[0]), "On");
+  EXPECT_EQ(d.name_of(d.types[1]), "Block");
   EXPECT_EQ(d.actions[0].precondition.literals.size(), 2u);
   EXPECT_FALSE(d.actions[0].precondition.literals[1].positive);
   EXPECT_EQ(d.actions[0].precondition.equalities.size(), 1u);

@@ -18,6 +18,7 @@ struct ErrorCase {
   const char* file;      // in examples/domains/errors
   const char* domain;    // the good domain a problem file is read with; "" for domain files
   const char* expected;  // "line:col: message"
+  bool strict = false;   // read with ReadOptions::strict_domain_name (`--strict`)
 };
 
 constexpr const char* kBlocks = "blocks/domain.pddl";
@@ -57,7 +58,6 @@ const ErrorCase kCases[] = {
      "8:20: object 'truck1' of type 'truck' does not fit parameter 2 of 'at' (expected "
      "'location')"},
     // Duplicate definitions.
-    {"duplicate_type.pddl", "", "4:11: duplicate type 'block' (first defined at 3:11)"},
     {"duplicate_predicate.pddl", "", "6:17: duplicate predicate 'clear' (first defined at 5:17)"},
     {"duplicate_constant.pddl", "", "4:38: duplicate constant 'table' (first defined at 4:15)"},
     {"duplicate_action.pddl", "", "10:12: duplicate action 'move' (first defined at 6:12)"},
@@ -69,13 +69,16 @@ const ErrorCase kCases[] = {
     // Structure.
     {"missing_parameters.pddl", "", "7:5: expected ':parameters', found ':precondition'"},
     {"wrong_domain.pddl", kBlocks,
-     "4:12: problem is for domain 'logistics', but the domain is 'blocks' "
-     "(--allow-domain-mismatch reads it anyway)"},
+     "4:12: problem is for domain 'logistics', but the domain is 'blocks' (refused under "
+     "--strict)",
+     true},
+    {"lone_question_mark.pddl", "", "7:25: expected a variable name after '?'"},
     {"unknown_task_id.hddl", "", "11:42: undefined task id 'leg3'"},
     {"unknown_task_id_htn.hddl", kTransport, "8:33: undefined task id 'back'"},
     {"cyclic_ordering.hddl", "", "11:20: cyclic ordering: leg1 < leg2 < leg3 < leg1"},
     {"cyclic_ordering_htn.hddl", kTransport, "8:24: cyclic ordering: there < home < there"},
-    {"cyclic_types.pddl", "", "3:11: cyclic type hierarchy: block - place - block"},
+    {"cyclic_types.pddl", "", "4:11: cyclic type hierarchy: place - block - place"},
+    {"cyclic_supertypes.pddl", "", "6:11: cyclic type hierarchy: vehicle - van - vehicle"},
     // The Ivar extension.
     {"ivar_not_parameter.pddl", "", "9:13: ivar '?dish' is not a parameter of action 'ask'"},
     {"ivar_duplicate.pddl", "", "9:20: duplicate ivar '?thing'"},
@@ -106,11 +109,13 @@ class ErrorFile : public ::testing::TestWithParam<ErrorCase> {};
 TEST_P(ErrorFile, FailsWithTheExactMessage) {
   const ErrorCase& c = GetParam();
   const std::string file = testing::example(std::string("errors/") + c.file);
+  ReadOptions options;
+  options.strict_domain_name = c.strict;
   const std::string actual = testing::read_error_of([&] {
     if (std::string(c.domain).empty()) {
-      read_domain_file(file);
+      read_domain_file(file, options);
     } else {
-      read_files(testing::example(c.domain), file);
+      read_files(testing::example(c.domain), file, options);
     }
   });
   EXPECT_EQ(actual, file + ":" + c.expected);

@@ -100,17 +100,29 @@ TEST(ProblemReader, SaysWhichFileIsWhichWhenSwapped) {
             "p.pddl:1:9: expected '(problem NAME)', found '(domain ...)' (this is a domain file)");
 }
 
-TEST(ProblemReader, DomainNameMismatchIsAnErrorUnlessAllowed) {
-  const std::string problem = "(define (problem p) (:domain other) (:init) (:goal ()))";
-  EXPECT_EQ(problem_error(kDomain, problem),
-            "p.pddl:1:30: problem is for domain 'other', but the domain is 'd' "
-            "(--allow-domain-mismatch reads it anyway)");
+TEST(ProblemReader, DomainNameMismatchIsAWarningUnlessStrict) {
+  const std::string problem = "(define (problem p) (:domain Other) (:init) (:goal ()))";
   std::vector<Diagnostic> warnings;
-  const bb::PlanningTask task =
-      read_strings(kDomain, problem, "d.pddl", "p.pddl", ReadOptions{true, &warnings});
-  EXPECT_EQ(task.problem.domain_name, "other");
+  ReadOptions options;
+  options.warnings = &warnings;
+  const bb::PlanningTask task = read_strings(kDomain, problem, "d.pddl", "p.pddl", options);
+  EXPECT_EQ(task.problem.domain_name, "Other");
   ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_EQ(warnings[0].str(), "p.pddl:1:30: problem is for domain 'other', but the domain is 'd'");
+  EXPECT_EQ(warnings[0].str(),
+            "p.pddl:1:30: problem is for domain 'Other', but the domain is 'd' (read anyway; "
+            "--strict refuses it)");
+  // Without a place for warnings the pair is read all the same.
+  EXPECT_NO_THROW(read_strings(kDomain, problem, "d.pddl", "p.pddl"));
+
+  options.strict_domain_name = true;
+  warnings.clear();
+  EXPECT_EQ(read_error_of([&] { read_strings(kDomain, problem, "d.pddl", "p.pddl", options); }),
+            "p.pddl:1:30: problem is for domain 'Other', but the domain is 'd' (refused under "
+            "--strict)");
+  EXPECT_TRUE(warnings.empty());
+  // Domain names are compared case-insensitively, like every name.
+  EXPECT_NO_THROW(read_strings(kDomain, "(define (problem p) (:domain D) (:init) (:goal ()))",
+                               "d.pddl", "p.pddl", options));
 }
 
 TEST(ProblemReader, ReadsSeveralProblemsForOneDomain) {

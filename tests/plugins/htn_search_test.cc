@@ -340,8 +340,7 @@ TEST(HtnSearchBenchmarks, SolvesTheFirstProblems) {
     for (const std::string& problem : problems) {
       SCOPED_TRACE(collection + "/" + problem);
       bb::PlanningTask task = pddl::read_files(root / collection / "domain.hddl",
-                                               root / collection / (problem + ".hddl"),
-                                               pddl::ReadOptions{true, nullptr});
+                                               root / collection / (problem + ".hddl"));
       common::prepare_hierarchical_task(task);
       const auto begin = std::chrono::steady_clock::now();
       const std::vector<GroundGoal> goals = problem_goals(task);

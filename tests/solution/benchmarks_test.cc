@@ -18,9 +18,9 @@ const fs::path kRoot = IPEM_SHARED_BENCHMARKS;
 
 bool benchmarks_present() { return fs::is_directory(kRoot); }
 
-// IPC 2020's partial-order Transport names (:domain domain_htn).
+// IPC 2020's Transport problems name (:domain domain_htn): read anyway.
 bb::PlanningTask load(const std::string& domain, const std::string& problem) {
-  return pddl::read_files(kRoot / domain, kRoot / problem, pddl::ReadOptions{true, nullptr});
+  return pddl::read_files(kRoot / domain, kRoot / problem);
 }
 
 std::string verdict(const bb::PlanningTask& task, const std::string& text) {

@@ -1,0 +1,6 @@
+(define (problem taxi-to-runway)
+  (:domain spacing)
+  (:objects plane1 gate1 taxiway runway)
+  (:init (aircraft plane1) (place gate1) (place taxiway) (place runway)
+         (at plane1 gate1) (linked gate1 taxiway) (linked taxiway runway))
+  (:goal (exists (?x)(at?x runway))))
