@@ -13,12 +13,12 @@ using scheduler::TraceEvent;
 namespace {
 
 std::string object_name(const bb::PlanningTask& task, bb::ObjectId object) {
-  return task.domain.symbols.name(task.problem.objects[object].name);
+  return task.domain.name_of(task.problem.objects[object]);
 }
 
 json atom_json(const bb::PlanningTask& task, const bb::GroundAtom& atom) {
   json out = json::array();
-  out.push_back(task.domain.symbols.name(task.domain.predicates[atom.predicate].name));
+  out.push_back(task.domain.name_of(task.domain.predicates[atom.predicate]));
   for (bb::ObjectId object : atom.args) out.push_back(object_name(task, object));
   return out;
 }

@@ -31,8 +31,7 @@ std::string Plan::dump() const {
     out << "  " << names.labelled_step(s) << " " << to_string(step.kind) << " "
         << to_string(step.state);
     if (step.expanded) {
-      out << " expanded by " << domain().symbols.name(domain().methods[step.method].name)
-          << " into";
+      out << " expanded by " << domain().name_of(domain().methods[step.method]) << " into";
       for (StepId child : step.children) out << " s" << child;
     } else if (!step.alive) {
       out << " removed";

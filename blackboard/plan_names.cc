@@ -17,7 +17,7 @@ PlanNamer::PlanNamer(const Plan& plan) : plan_(plan) {
 std::string PlanNamer::object(ObjectId object) const {
   const Problem& problem = plan_.problem();
   if (object >= problem.objects.size()) return "#" + std::to_string(object);
-  return plan_.domain().symbols.name(problem.objects[object].name);
+  return plan_.domain().name_of(problem.objects[object]);
 }
 
 std::string PlanNamer::raw_node(VarId node) const {
@@ -34,7 +34,7 @@ std::string PlanNamer::node(VarId node) const {
 
 std::string PlanNamer::literal(const PlanLiteral& literal) const {
   std::string text = literal.positive ? "" : "not ";
-  text += plan_.domain().symbols.name(plan_.domain().predicates[literal.predicate].name);
+  text += plan_.domain().name_of(plan_.domain().predicates[literal.predicate]);
   text += "(";
   for (std::size_t i = 0; i < literal.args.size(); ++i) {
     if (i > 0) text += ", ";
@@ -62,10 +62,10 @@ std::string PlanNamer::step(StepId step) const {
       text = "END";
       break;
     case StepKind::kPrimitive:
-      text = domain.symbols.name(domain.actions[plan_.schema(step)].name);
+      text = domain.name_of(domain.actions[plan_.schema(step)]);
       break;
     case StepKind::kCompound:
-      text = domain.symbols.name(domain.tasks[plan_.schema(step)].name);
+      text = domain.name_of(domain.tasks[plan_.schema(step)]);
       break;
   }
   text += "(";

@@ -24,7 +24,7 @@ Violation check_shape(const bb::PlanningTask& task, const Decomposition& d) {
   const bb::CompoundTask& compound = domain.tasks[d.task];
   const std::string full = label + " " + task_text(task, d);
   if (d.args.size() != compound.parameters.size())
-    return full + ": task " + domain.symbols.name(compound.name) + " takes " +
+    return full + ": task " + domain.name_of(compound) + " takes " +
            std::to_string(compound.parameters.size()) + " arguments, found " +
            std::to_string(d.args.size());
   const SchemaText text(task, compound.parameters);
@@ -33,7 +33,7 @@ Violation check_shape(const bb::PlanningTask& task, const Decomposition& d) {
       return full + ": argument " + std::to_string(i + 1) + " is not an object of the problem";
     if (!domain.fits(task.problem.objects[d.args[i]].types, compound.parameters[i].type))
       return full + ": argument " + object_name(task, d.args[i]) + " does not fit " +
-             text.parameter(i) + " of task " + domain.symbols.name(compound.name);
+             text.parameter(i) + " of task " + domain.name_of(compound);
   }
   return std::nullopt;
 }

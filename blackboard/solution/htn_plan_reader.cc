@@ -47,8 +47,9 @@ bool is_word(const PlanToken& token, std::string_view word) {
 // that need the whole text.
 class HtnPlanReader {
  public:
-  HtnPlanReader(const bb::PlanningTask& task, std::string_view text, std::string file_name)
-      : task_(task), source_(text, std::move(file_name)), names_(task) {}
+  HtnPlanReader(const bb::PlanningTask& task, std::string_view text, std::string file_name,
+                const PlanReadOptions& options)
+      : task_(task), source_(text, std::move(file_name)), names_(task, options) {}
 
   SolutionPlan read() {
     plan_.hierarchical = true;
@@ -143,6 +144,7 @@ class HtnPlanReader {
                                        "come before the 'root' line");
       source_.fail(name->column, "unknown action '" + std::string(name->text) + "'");
     }
+    names_.spelled(source_, *name, "action", task_.domain.name_of(task_.domain.actions[*action]));
     ++i;
     PrimitiveStep step;
     step.action = *action;
@@ -191,6 +193,8 @@ class HtnPlanReader {
                                        "compound tasks");
       source_.fail(name->column, "unknown task '" + std::string(name->text) + "'");
     }
+    if (compound)
+      names_.spelled(source_, *name, "task", task_.domain.name_of(task_.domain.tasks[*compound]));
     ++i;
     Decomposition decomposition;
     const std::size_t arity = top ? 0 : task_.domain.tasks[*compound].parameters.size();
@@ -217,6 +221,8 @@ class HtnPlanReader {
       const std::optional<bb::MethodId> found = names_.method(method->text);
       if (!found)
         source_.fail(method->column, "unknown method '" + std::string(method->text) + "'");
+      names_.spelled(source_, *method, "method",
+                     task_.domain.name_of(task_.domain.methods[*found]));
       decomposition.method = *found;
     }
     ++i;
@@ -322,8 +328,8 @@ class HtnPlanReader {
 }  // namespace
 
 SolutionPlan read_hierarchical_plan(const bb::PlanningTask& task, std::string_view text,
-                                    std::string file_name) {
-  return HtnPlanReader(task, text, std::move(file_name)).read();
+                                    std::string file_name, const PlanReadOptions& options) {
+  return HtnPlanReader(task, text, std::move(file_name), options).read();
 }
 
 }  // namespace ipem::solution

@@ -54,6 +54,7 @@ PrimitiveStep read_step_line(const PlanSource& source, const PlanNames& names,
     if (names.compound_task(name->text)) message += " (a compound task, not an action)";
     source.fail(name->column, message);
   }
+  names.spelled(source, *name, "action", task.domain.name_of(task.domain.actions[*action]));
   ++i;
   PrimitiveStep step;
   step.action = *action;
@@ -78,9 +79,9 @@ PrimitiveStep read_step_line(const PlanSource& source, const PlanNames& names,
 }  // namespace
 
 SolutionPlan read_sequential_plan(const bb::PlanningTask& task, std::string_view text,
-                                  std::string file_name) {
+                                  std::string file_name, const PlanReadOptions& options) {
   PlanSource source(text, std::move(file_name));
-  const PlanNames names(task);
+  const PlanNames names(task, options);
   SolutionPlan plan;
   while (source.next_line()) {
     if (source.tokens().empty()) continue;
@@ -91,13 +92,16 @@ SolutionPlan read_sequential_plan(const bb::PlanningTask& task, std::string_view
   return plan;
 }
 
-SolutionPlan read_plan(const bb::PlanningTask& task, std::string_view text, std::string file_name) {
-  if (task.problem.has_htn) return read_hierarchical_plan(task, text, std::move(file_name));
-  return read_sequential_plan(task, text, std::move(file_name));
+SolutionPlan read_plan(const bb::PlanningTask& task, std::string_view text, std::string file_name,
+                       const PlanReadOptions& options) {
+  if (task.problem.has_htn)
+    return read_hierarchical_plan(task, text, std::move(file_name), options);
+  return read_sequential_plan(task, text, std::move(file_name), options);
 }
 
-SolutionPlan read_plan_file(const bb::PlanningTask& task, const std::filesystem::path& path) {
-  return read_plan(task, pddl::read_text_file(path), path.string());
+SolutionPlan read_plan_file(const bb::PlanningTask& task, const std::filesystem::path& path,
+                            const PlanReadOptions& options) {
+  return read_plan(task, pddl::read_text_file(path), path.string(), options);
 }
 
 }  // namespace ipem::solution

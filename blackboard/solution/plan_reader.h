@@ -9,8 +9,9 @@
 //   <==
 //
 // and every other problem the sequential PDDL format, one `(action arg ...)`
-// per line. docs/plans.md has both in full. Names are case-insensitive and
-// checked against the task as they are read; a malformed line is refused
+// per line. docs/plans.md has both in full. Names are checked against the
+// task as they are read, case-insensitively unless asked otherwise (the IPC
+// 2020 HTN verifier compares them as written); a malformed line is refused
 // with a pddl::ReadError naming file:line:col, what was expected and what
 // was found. The reader checks what the text alone decides (names, arities,
 // ids, the shape of the decomposition); whether the plan solves the problem
@@ -19,6 +20,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "blackboard/pddl/diagnostic.h"
 #include "blackboard/schema.h"
@@ -26,18 +28,31 @@
 
 namespace ipem::solution {
 
+struct PlanReadOptions {
+  // Compare action, task, method and object names as written, as the IPC
+  // 2020 HTN verifier does: a name spelled otherwise than its declaration
+  // (`groundstation2` for `GroundStation2`) is refused. Off by default:
+  // names are case-insensitive, as in PDDL, and each name spelled otherwise
+  // is reported once in `warnings`.
+  bool case_sensitive_names = false;
+  // Receives warnings (findings that do not stop reading) when not null.
+  std::vector<pddl::Diagnostic>* warnings = nullptr;
+};
+
 // Reads `text` in the format the problem asks for; `file_name` is used in
 // messages only. Throws pddl::ReadError.
 SolutionPlan read_plan(const blackboard::PlanningTask& task, std::string_view text,
-                       std::string file_name = "plan.txt");
+                       std::string file_name = "plan.txt", const PlanReadOptions& options = {});
 // The same from a file; an unreadable file is "PATH: cannot read file: ...".
-SolutionPlan read_plan_file(const blackboard::PlanningTask& task,
-                            const std::filesystem::path& path);
+SolutionPlan read_plan_file(const blackboard::PlanningTask& task, const std::filesystem::path& path,
+                            const PlanReadOptions& options = {});
 
 // The two formats, whatever the problem says.
 SolutionPlan read_sequential_plan(const blackboard::PlanningTask& task, std::string_view text,
-                                  std::string file_name = "plan.txt");
+                                  std::string file_name = "plan.txt",
+                                  const PlanReadOptions& options = {});
 SolutionPlan read_hierarchical_plan(const blackboard::PlanningTask& task, std::string_view text,
-                                    std::string file_name = "plan.txt");
+                                    std::string file_name = "plan.txt",
+                                    const PlanReadOptions& options = {});
 
 }  // namespace ipem::solution

@@ -99,7 +99,8 @@ std::optional<TaskId> parse_task_id(std::string_view word) {
   return id;
 }
 
-PlanNames::PlanNames(const bb::PlanningTask& task) : symbols_(&task.domain.symbols) {
+PlanNames::PlanNames(const bb::PlanningTask& task, const PlanReadOptions& options)
+    : task_(&task), symbols_(&task.domain.symbols), options_(options) {
   const bb::Domain& domain = task.domain;
   for (std::uint32_t i = 0; i < domain.actions.size(); ++i)
     actions_.emplace(domain.actions[i].name, i);
@@ -116,6 +117,19 @@ std::optional<std::uint32_t> PlanNames::find(const Table& table, std::string_vie
   const auto it = table.find(*symbol);
   if (it == table.end()) return std::nullopt;
   return it->second;
+}
+
+void PlanNames::spelled(const PlanSource& source, const PlanToken& token, std::string_view what,
+                        const std::string& declared) const {
+  if (token.text == declared) return;
+  const std::string message =
+      std::string(what) + " '" + std::string(token.text) + "' is declared as '" + declared + "'";
+  if (options_.case_sensitive_names)
+    source.fail(token.column, message + " (names are compared as written)");
+  if (options_.warnings == nullptr || !warned_.insert(std::string(token.text)).second) return;
+  options_.warnings->push_back(
+      {source.file(), source.line_number(), token.column,
+       message + ": the IPC 2020 HTN verifier, which compares names as written, rejects it"});
 }
 
 std::optional<bb::ActionId> PlanNames::action(std::string_view name) const {
@@ -145,6 +159,8 @@ std::vector<bb::ObjectId> read_objects(const PlanSource& source, const PlanNames
       source.fail(token.column,
                   "expected " + after_arguments + ", found " + describe_token(&token));
     if (!object) source.fail(token.column, "unknown object '" + std::string(token.text) + "'");
+    names.spelled(source, token, "object",
+                  names.task().domain.name_of(names.task().problem.objects[*object]));
     objects.push_back(*object);
   }
   return objects;

@@ -6,12 +6,14 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
 
 #include "blackboard/schema.h"
+#include "blackboard/solution/plan_reader.h"
 #include "blackboard/solution/solution_plan.h"
 
 namespace ipem::solution {
@@ -58,21 +60,32 @@ std::uint32_t end_column(const std::vector<PlanToken>& tokens);
 // A non-negative decimal id that fits a TaskId.
 std::optional<TaskId> parse_task_id(std::string_view word);
 
-// Names of one PlanningTask, case-insensitive, for the plan readers.
+// Names of one PlanningTask for the plan readers. The lookups are
+// case-insensitive; `spelled` then holds a found name to the spelling of
+// its declaration as the options ask.
 class PlanNames {
  public:
-  explicit PlanNames(const blackboard::PlanningTask& task);
+  PlanNames(const blackboard::PlanningTask& task, const PlanReadOptions& options);
 
   std::optional<blackboard::ActionId> action(std::string_view name) const;
   std::optional<blackboard::CompoundTaskId> compound_task(std::string_view name) const;
   std::optional<blackboard::MethodId> method(std::string_view name) const;
   std::optional<blackboard::ObjectId> object(std::string_view name) const;
 
+  // `token` names what `declared` spells; a different spelling is refused
+  // with case-sensitive names, and otherwise a warning, once per spelling.
+  void spelled(const PlanSource& source, const PlanToken& token, std::string_view what,
+               const std::string& declared) const;
+  const blackboard::PlanningTask& task() const { return *task_; }
+
  private:
   using Table = std::unordered_map<blackboard::Symbol, std::uint32_t>;
   std::optional<std::uint32_t> find(const Table& table, std::string_view name) const;
 
+  const blackboard::PlanningTask* task_;
   const blackboard::SymbolTable* symbols_;
+  PlanReadOptions options_;
+  mutable std::set<std::string> warned_;  // spellings already reported
   Table actions_;
   Table tasks_;
   Table methods_;

@@ -21,7 +21,7 @@ void write_plan(std::ostream& out, const bb::PlanningTask& task, const SolutionP
   for (const Decomposition& d : plan.decompositions) {
     out << d.id << " " << call_words(task, false, d.task, d.args) << " -> ";
     out << (d.method < task.domain.methods.size()
-                ? task.domain.symbols.name(task.domain.methods[d.method].name)
+                ? task.domain.name_of(task.domain.methods[d.method])
                 : "<method " + std::to_string(d.method) + ">");
     for (TaskId child : d.children) out << " " << child;
     out << "\n";

@@ -5,7 +5,7 @@ namespace ipem::solution {
 namespace bb = ipem::blackboard;
 
 const std::string& object_name(const bb::PlanningTask& task, bb::ObjectId object) {
-  return task.domain.symbols.name(task.problem.objects[object].name);
+  return task.domain.name_of(task.problem.objects[object]);
 }
 
 std::string call_words(const bb::PlanningTask& task, bool primitive, std::uint32_t schema,
@@ -13,10 +13,10 @@ std::string call_words(const bb::PlanningTask& task, bool primitive, std::uint32
   const bb::Domain& domain = task.domain;
   std::string text;
   if (primitive) {
-    text = schema < domain.actions.size() ? domain.symbols.name(domain.actions[schema].name)
+    text = schema < domain.actions.size() ? domain.name_of(domain.actions[schema])
                                           : "<action " + std::to_string(schema) + ">";
   } else {
-    text = schema < domain.tasks.size() ? domain.symbols.name(domain.tasks[schema].name)
+    text = schema < domain.tasks.size() ? domain.name_of(domain.tasks[schema])
                                         : "<task " + std::to_string(schema) + ">";
   }
   for (bb::ObjectId arg : args) {

@@ -30,8 +30,7 @@ std::string SchemaText::term(const bb::Term& term, const Binding& binding) const
 }
 
 std::string SchemaText::literal(const bb::Literal& literal, const Binding& binding) const {
-  std::string text =
-      "(" + task_.domain.symbols.name(task_.domain.predicates[literal.atom.predicate].name);
+  std::string text = "(" + task_.domain.name_of(task_.domain.predicates[literal.atom.predicate]);
   for (const bb::Term& t : literal.atom.args) text += " " + term(t, binding);
   text += ")";
   return literal.positive ? text : "(not " + text + ")";
@@ -67,14 +66,14 @@ std::string SchemaText::bound_values(const Binding& binding) const {
 }
 
 std::string atom_text(const bb::PlanningTask& task, const bb::GroundAtom& atom) {
-  std::string text = "(" + task.domain.symbols.name(task.domain.predicates[atom.predicate].name);
+  std::string text = "(" + task.domain.name_of(task.domain.predicates[atom.predicate]);
   for (bb::ObjectId arg : atom.args) text += " " + object_name(task, arg);
   return text + ")";
 }
 
 std::string type_text(const bb::Domain& domain, const bb::TypeSpec& type) {
   auto name = [&](bb::TypeId t) {
-    return t < domain.types.size() ? domain.symbols.name(domain.types[t].name) : std::string("?");
+    return t < domain.types.size() ? domain.name_of(domain.types[t]) : std::string("?");
   };
   if (type.alternatives.size() == 1) return name(type.alternatives[0]);
   std::string text = "(either";
