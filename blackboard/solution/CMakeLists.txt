@@ -10,6 +10,7 @@ add_library(ipem_solution STATIC
   validation_text.cc
   decomposition_tree.cc
   network_matcher.cc
+  network_order.cc
   hierarchy_check.cc
   validator.cc
   grounding_search.cc

@@ -1,9 +1,13 @@
 #include "blackboard/solution/extract.h"
 
+#include <algorithm>
+#include <optional>
+#include <span>
 #include <unordered_map>
 
 #include "blackboard/solution/grounding.h"
 #include "blackboard/solution/linearization.h"
+#include "blackboard/solution/network_order.h"
 #include "blackboard/solution/synthetic_actions.h"
 
 namespace ipem::solution {
@@ -27,9 +31,12 @@ class Extractor {
         throw ExtractionError("step " + step_label(plan_, step) +
                               " is a compound task that was never expanded");
     const bool hierarchical = plan_.problem().has_htn;
-    if (hierarchical)
-      for (bb::StepId root : plan_.network_steps()) collect_tree(root);
     primitives_ = execution_order(plan_);
+    for (std::size_t i = 0; i < primitives_.size(); ++i) position_.emplace(primitives_[i], i);
+    if (hierarchical) {
+      roots_ = listed(plan_.network_steps(), plan_.problem().htn);
+      for (bb::StepId root : roots_) collect_tree(root);
+    }
 
     // Synthetic steps are grounded too, though never printed: their
     // arguments are the method parameters, and a grounding that fits the
@@ -53,14 +60,14 @@ class Extractor {
     for (std::size_t i = 0; i < compounds_.size(); ++i)
       id_of_.emplace(compounds_[i], static_cast<TaskId>(primitives_.size() + i));
     if (!hierarchical) return solution;
-    for (bb::StepId root : plan_.network_steps()) solution.roots.push_back(id_of_.at(root));
+    for (bb::StepId root : roots_) solution.roots.push_back(id_of_.at(root));
     for (bb::StepId step : compounds_) {
       Decomposition d;
       d.id = id_of_.at(step);
       d.task = plan_.schema(step);
       d.args = ground(step);
       d.method = *plan_.expansion_method(step);
-      for (bb::StepId child : plan_.children(step))
+      for (bb::StepId child : children_.at(step))
         if (!synthetic(child)) d.children.push_back(id_of_.at(child));
       solution.decompositions.push_back(std::move(d));
     }
@@ -68,7 +75,39 @@ class Extractor {
   }
 
  private:
-  // Depth-first, parents before children: the IPC numbering of compounds.
+  // The first step below `step` in execution order; nullopt when there is
+  // none (a method without subtasks, or only such below).
+  std::optional<std::size_t> first_step(bb::StepId step) {
+    if (const auto it = first_step_.find(step); it != first_step_.end()) return it->second;
+    std::optional<std::size_t> first;
+    if (plan_.kind(step) == bb::StepKind::kPrimitive) {
+      if (const auto it = position_.find(step); it != position_.end()) first = it->second;
+    } else if (plan_.expanded(step)) {
+      for (bb::StepId child : plan_.children(step))
+        if (const std::optional<std::size_t> below = first_step(child))
+          first = first ? std::min(*first, *below) : *below;
+    }
+    first_step_.emplace(step, first);
+    return first;
+  }
+
+  // `instances` (instance i of subtask i of `network`) as the plan lists
+  // them: in an order the network's orderings allow (network_order.h).
+  std::vector<bb::StepId> listed(std::span<const bb::StepId> instances,
+                                 const bb::TaskNetwork& network) {
+    // Plan::expand lists one instance per subtask; should that ever not
+    // hold, the orderings cannot be told apart and the plan's order stays.
+    if (instances.size() != network.subtasks.size()) return {instances.begin(), instances.end()};
+    std::vector<std::optional<std::size_t>> firsts;
+    for (bb::StepId instance : instances) firsts.push_back(first_step(instance));
+    std::vector<bb::StepId> order;
+    for (std::size_t i : listing_order(instances.size(), network.orderings, firsts))
+      order.push_back(instances[i]);
+    return order;
+  }
+
+  // Depth-first, parents before children, in the order they are listed:
+  // the IPC numbering of compounds.
   void collect_tree(bb::StepId root) {
     std::vector<bb::StepId> stack{root};
     while (!stack.empty()) {
@@ -85,7 +124,11 @@ class Extractor {
         throw ExtractionError("compound step " + step_label(plan_, step) +
                               " was removed without being expanded");
       compounds_.push_back(step);
-      const std::span<const bb::StepId> children = plan_.children(step);
+      const std::vector<bb::StepId>& children =
+          children_
+              .emplace(step, listed(plan_.children(step),
+                                    plan_.domain().methods[*plan_.expansion_method(step)].network))
+              .first->second;
       stack.insert(stack.end(), children.rbegin(), children.rend());
     }
   }
@@ -108,6 +151,10 @@ class Extractor {
   const bb::Plan& plan_;
   std::vector<bb::StepId> primitives_;  // in execution order, synthetic ones left out
   std::vector<bb::StepId> compounds_;   // depth-first from the roots
+  std::vector<bb::StepId> roots_;       // as listed
+  std::unordered_map<bb::StepId, std::vector<bb::StepId>> children_;  // as listed
+  std::unordered_map<bb::StepId, std::size_t> position_;              // in primitives_
+  std::unordered_map<bb::StepId, std::optional<std::size_t>> first_step_;
   std::unordered_map<bb::VarId, bb::ObjectId> values_;
   std::unordered_map<bb::StepId, TaskId> id_of_;
 };

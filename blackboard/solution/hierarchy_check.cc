@@ -1,6 +1,7 @@
 #include "blackboard/solution/hierarchy_check.h"
 
 #include <algorithm>
+#include <set>
 #include <unordered_map>
 
 #include "blackboard/solution/network_matcher.h"
@@ -16,7 +17,8 @@ namespace {
 class HierarchyChecker {
  public:
   HierarchyChecker(const bb::PlanningTask& task, const SolutionPlan& plan,
-                   const DecompositionTree& tree, const StateTimeline& states)
+                   const DecompositionTree& tree, const StateTimeline& states,
+                   std::vector<std::string>* warnings)
       : task_(task),
         plan_(plan),
         tree_(tree),
@@ -28,13 +30,14 @@ class HierarchyChecker {
             states,
             [this](std::size_t node, std::size_t state) { return fits_at(node, state); },
             [this](std::size_t node, std::size_t state) { return why_not_at(node, state); },
-            [this](std::size_t node, std::size_t state) { return next_candidate(node, state); }} {
+            [this](std::size_t node, std::size_t state) { return next_candidate(node, state); }},
+        warnings_(warnings) {
     const bb::Domain& domain = task.domain;
     roots_spec_ = {"the initial task network", &task.problem.htn.parameters, nullptr, nullptr,
                    &task.problem.htn};
     for (const bb::Method& method : domain.methods)
-      method_specs_.push_back({"method " + domain.symbols.name(method.name), &method.parameters,
-                               &method.task, &method.precondition, &method.network});
+      method_specs_.push_back({"method " + domain.name_of(method), &method.parameters, &method.task,
+                               &method.precondition, &method.network});
   }
 
   std::optional<std::string> check() {
@@ -54,24 +57,57 @@ class HierarchyChecker {
   }
 
  private:
-  std::optional<std::string> check_roots(std::optional<StateWindow> window) const {
-    NetworkMatcher matcher(context_, roots_spec_, 0, {}, tree_.roots, std::move(window));
-    if (matcher.match()) return std::nullopt;
-    return matcher.failure();
-  }
+  // What the matcher is asked for the roots (node kNoTreeNode) or a node.
+  struct Question {
+    const NetworkSpec* spec;
+    bb::CompoundTaskId task;
+    std::span<const bb::ObjectId> args;
+    std::span<const std::size_t> children;
+  };
 
-  // Nullopt when the node's decomposition matches its method in `window`,
-  // else the reason (without naming the node).
-  std::optional<std::string> match_node(std::size_t node, std::optional<StateWindow> window) const {
+  Question question(std::size_t node) const {
+    if (node == kNoTreeNode) return {&roots_spec_, 0, {}, tree_.roots};
     const Decomposition& d = plan_.decompositions[tree_.nodes[node].index];
-    NetworkMatcher matcher(context_, method_specs_[d.method], d.task, d.args,
-                           tree_.nodes[node].children, std::move(window));
+    return {&method_specs_[d.method], d.task, d.args, tree_.nodes[node].children};
+  }
+
+  // Nullopt when the node's (or the roots') network matches in `window`,
+  // else the reason (without naming the node). The written order is tried
+  // first; a match only in another order is valid here but noted for the
+  // IPC 2020 verifier, which takes the order as written.
+  std::optional<std::string> match_checked(std::size_t node, std::optional<StateWindow> window) {
+    const Question q = question(node);
+    NetworkMatcher as_written(context_, *q.spec, q.task, q.args, q.children, window,
+                              Listing::kAsWritten);
+    if (as_written.match()) return std::nullopt;
+    NetworkMatcher any_order(context_, *q.spec, q.task, q.args, q.children, std::move(window));
+    if (!any_order.match()) return any_order.failure();
+    if (warnings_ != nullptr && listing_noted_.insert(node).second) {
+      const std::string what = node == kNoTreeNode
+                                   ? "the root line lists the initial tasks in an order that "
+                                   : describe_node(task_, plan_, tree_.nodes[node]) +
+                                         ": its method line lists the children in an order that ";
+      warnings_->push_back(what + q.spec->name +
+                           " does not allow, which the IPC 2020 verifier rejects (" +
+                           as_written.failure() + ")");
+    }
+    return std::nullopt;
+  }
+
+  std::optional<std::string> check_roots(std::optional<StateWindow> window) {
+    return match_checked(kNoTreeNode, std::move(window));
+  }
+
+  // For placing a node without steps: any order will do here.
+  std::optional<std::string> match_node(std::size_t node, std::optional<StateWindow> window) const {
+    const Question q = question(node);
+    NetworkMatcher matcher(context_, *q.spec, q.task, q.args, q.children, std::move(window));
     if (matcher.match()) return std::nullopt;
     return matcher.failure();
   }
 
-  std::optional<std::string> check_node(std::size_t node, std::optional<StateWindow> window) const {
-    if (auto reason = match_node(node, std::move(window)))
+  std::optional<std::string> check_node(std::size_t node, std::optional<StateWindow> window) {
+    if (auto reason = match_checked(node, std::move(window)))
       return describe_node(task_, plan_, tree_.nodes[node]) + ": " + *reason;
     return std::nullopt;
   }
@@ -140,14 +176,17 @@ class HierarchyChecker {
   std::vector<NetworkSpec> method_specs_;
   std::unordered_map<std::size_t, bool> fits_;
   std::unordered_map<std::size_t, ReadSet> read_sets_;
+  std::vector<std::string>* warnings_;
+  std::set<std::size_t> listing_noted_;  // nodes (kNoTreeNode: the roots) already warned of
 };
 
 }  // namespace
 
 std::optional<std::string> check_hierarchy(const bb::PlanningTask& task, const SolutionPlan& plan,
                                            const DecompositionTree& tree,
-                                           const StateTimeline& states) {
-  return HierarchyChecker(task, plan, tree, states).check();
+                                           const StateTimeline& states,
+                                           std::vector<std::string>* warnings) {
+  return HierarchyChecker(task, plan, tree, states, warnings).check();
 }
 
 }  // namespace ipem::solution

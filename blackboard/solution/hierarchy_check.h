@@ -14,6 +14,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "blackboard/schema.h"
 #include "blackboard/solution/decomposition_tree.h"
@@ -23,9 +24,13 @@
 namespace ipem::solution {
 
 // The first violation in words, or nullopt. `states` holds every state of
-// the executed plan.
+// the executed plan. `warnings`, when not null, receives one line per root
+// line or method line that is valid only in an order other than the one
+// written (network_matcher.h, Listing): ipem accepts it, the IPC 2020
+// verifier does not.
 std::optional<std::string> check_hierarchy(const blackboard::PlanningTask& task,
                                            const SolutionPlan& plan, const DecompositionTree& tree,
-                                           const StateTimeline& states);
+                                           const StateTimeline& states,
+                                           std::vector<std::string>* warnings = nullptr);
 
 }  // namespace ipem::solution

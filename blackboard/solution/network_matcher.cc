@@ -31,13 +31,14 @@ NetworkMatcher::NetworkMatcher(const MatchContext& context, const NetworkSpec& s
                                bb::CompoundTaskId head_task,
                                std::span<const bb::ObjectId> head_args,
                                std::span<const std::size_t> children,
-                               std::optional<StateWindow> window)
+                               std::optional<StateWindow> window, Listing listing)
     : context_(context),
       spec_(spec),
       head_task_(head_task),
       head_args_(head_args),
       children_(children),
       window_(std::move(window)),
+      listing_(listing),
       text_(context.task, *spec.parameters) {
   for (const bb::Equality& e : spec.network->constraints) all_equalities_.push_back(&e);
   if (spec.precondition != nullptr)
@@ -108,12 +109,12 @@ bool NetworkMatcher::match_head(Binding& binding) {
   if (head.is_primitive() || head.index != head_task_) {
     fail(Stage::kHead, 0,
          spec_.name + " decomposes " +
-             (head.index < domain.tasks.size() ? domain.symbols.name(domain.tasks[head.index].name)
+             (head.index < domain.tasks.size() ? domain.name_of(domain.tasks[head.index])
                                                : std::string("another task")) +
-             ", not " + domain.symbols.name(domain.tasks[head_task_].name));
+             ", not " + domain.name_of(domain.tasks[head_task_]));
     return false;
   }
-  std::string head_text = "(" + domain.symbols.name(domain.tasks[head.index].name);
+  std::string head_text = "(" + domain.name_of(domain.tasks[head.index]);
   for (const bb::Term& term : head.args)
     head_text += " " + text_.term(term, Binding(binding.size()));
   head_text += ")";
@@ -189,6 +190,11 @@ std::optional<std::pair<NetworkMatcher::Stage, std::string>> NetworkMatcher::che
     std::size_t child, std::uint32_t subtask, const Binding& binding) const {
   if (auto reason = violated_ground_constraint(binding))
     return std::pair{Stage::kConstraints, std::move(*reason)};
+  if (listing_ == Listing::kAsWritten)
+    for (const auto& [before, after] : spec_.network->orderings)
+      if (before == subtask || after == subtask)
+        if (auto reason = listing_violation(before, after))
+          return std::pair{Stage::kOrdering, std::move(*reason)};
   if (!window_) return std::nullopt;
   for (const auto& [before, after] : spec_.network->orderings) {
     if (before != subtask && after != subtask) continue;
@@ -306,6 +312,16 @@ std::optional<std::string> NetworkMatcher::ordering_violation(std::uint32_t befo
          " is violated: " + describe_child(a) + " ends at step " +
          std::to_string(first.last_step + 1) + ", but " + describe_child(b) + " starts at step " +
          std::to_string(second.first_step + 1);
+}
+
+std::optional<std::string> NetworkMatcher::listing_violation(std::uint32_t before,
+                                                             std::uint32_t after) const {
+  const std::size_t a = child_of_subtask_[before];
+  const std::size_t b = child_of_subtask_[after];
+  // Children are indices into the written order.
+  if (a == kNoTreeNode || b == kNoTreeNode || a < b) return std::nullopt;
+  return describe_child(b) + " is written before " + describe_child(a) + ", but " + spec_.name +
+         " orders (< " + subtask_name(before) + " " + subtask_name(after) + ")";
 }
 
 std::optional<std::string> NetworkMatcher::check_orderings() const {

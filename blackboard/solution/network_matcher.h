@@ -59,6 +59,13 @@ struct MatchContext {
   std::function<std::size_t(std::size_t node, std::size_t state)> next_candidate;
 };
 
+// How the children's order in the plan constrains the map. The format
+// itself allows any order; the IPC 2020 verifier matches them in the order
+// written, each to a subtask whose predecessors are matched already, so a
+// plan it accepts has a map under which the written order is a
+// linearization of the network's orderings (network_order.h).
+enum class Listing : std::uint8_t { kAnyOrder, kAsWritten };
+
 // One search for one task (or the roots); build, match(), read failure().
 class NetworkMatcher {
  public:
@@ -69,7 +76,8 @@ class NetworkMatcher {
   NetworkMatcher(const MatchContext& context, const NetworkSpec& spec,
                  blackboard::CompoundTaskId head_task,
                  std::span<const blackboard::ObjectId> head_args,
-                 std::span<const std::size_t> children, std::optional<StateWindow> window);
+                 std::span<const std::size_t> children, std::optional<StateWindow> window,
+                 Listing listing = Listing::kAnyOrder);
 
   bool match();
   // Why match() failed: the failure of the attempt that got furthest.
@@ -114,6 +122,9 @@ class NetworkMatcher {
                                                 const std::vector<std::uint32_t>& free) const;
   std::optional<std::string> check_placement() const;
   std::optional<std::string> ordering_violation(std::uint32_t before, std::uint32_t after) const;
+  // With Listing::kAsWritten: whether (< before after) puts the child of
+  // `after` before the child of `before` in the written order.
+  std::optional<std::string> listing_violation(std::uint32_t before, std::uint32_t after) const;
   std::optional<std::string> violated_ground_constraint(const Binding& binding) const;
   // The states an empty subtask may take given its assigned siblings with
   // steps (and the window); first > last when there is none.
@@ -128,6 +139,7 @@ class NetworkMatcher {
   std::span<const blackboard::ObjectId> head_args_;
   std::span<const std::size_t> children_;
   std::optional<StateWindow> window_;
+  Listing listing_;
   SchemaText text_;
   std::vector<std::vector<blackboard::ObjectId>> candidates_;  // per parameter, fitting objects
   std::vector<const blackboard::Equality*> all_equalities_;    // constraints and precondition's

@@ -30,7 +30,7 @@ Violation check_step_shape(const bb::PlanningTask& task, const PrimitiveStep& st
     return "names no action of the domain (action id " + std::to_string(step.action) + ")";
   const bb::ActionSchema& action = domain.actions[step.action];
   if (step.args.size() != action.parameters.size())
-    return "action " + domain.symbols.name(action.name) + " takes " +
+    return "action " + domain.name_of(action) + " takes " +
            std::to_string(action.parameters.size()) + " arguments, found " +
            std::to_string(step.args.size());
   for (std::uint32_t i = 0; i < step.args.size(); ++i)
@@ -246,9 +246,11 @@ Verdict validate(const bb::PlanningTask& task, const SolutionPlan& plan,
   StateTimeline states(task.problem.init);
   if (Violation failed = execute(task, plan, states, options.trace)) return invalid(*failed);
   if (Violation goal = check_goal(task, states)) return invalid(*goal);
+  Verdict verdict;
   if (tree)
-    if (Violation failed = check_hierarchy(task, plan, *tree, states)) return invalid(*failed);
-  return Verdict{};
+    if (Violation failed = check_hierarchy(task, plan, *tree, states, &verdict.warnings))
+      return invalid(*failed);
+  return verdict;
 }
 
 }  // namespace ipem::solution

@@ -18,6 +18,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "blackboard/schema.h"
 #include "blackboard/solution/solution_plan.h"
@@ -33,6 +34,10 @@ struct ValidateOptions {
 struct Verdict {
   bool valid = true;
   std::string reason;  // empty when valid
+  // What a valid plan gets right only for ipem: a root or method line that
+  // matches its network only in an order other than the one written, which
+  // the IPC 2020 verifier (matching in the order written) rejects.
+  std::vector<std::string> warnings{};
   // "valid" or "plan is not valid: REASON".
   std::string str() const { return valid ? "valid" : "plan is not valid: " + reason; }
 };

@@ -12,5 +12,6 @@ ipem_add_test(solution_tests
     extract_test.cc
     benchmarks_test.cc
     validate_cli_test.cc
+    verifier_rules_test.cc
   LIBS ipem_solution)
 add_dependencies(solution_tests ipem)  # the CLI tests run the built `ipem`
