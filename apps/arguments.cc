@@ -47,6 +47,25 @@ std::vector<std::string> split_list(const std::string& text) {
   return out;
 }
 
+bool ReadingOptions::parse(const std::string& name) {
+  if (name == "--strict") {
+    strict_ = true;
+  } else if (name == "--allow-domain-mismatch") {
+    allow_mismatch_ = true;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+pddl::ReadOptions ReadingOptions::options() const {
+  if (strict_ && allow_mismatch_)
+    throw UsageError("--strict and --allow-domain-mismatch contradict each other");
+  pddl::ReadOptions options;
+  options.strict_domain_name = strict_;
+  return options;
+}
+
 bool parse_planner_option(const std::string& name, const std::function<std::string()>& take,
                           PlannerConfig& config, scheduler::Budget& budget) {
   if (name == "--strategy") {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "apps/planner.h"
+#include "blackboard/pddl/reader.h"
 #include "scheduler/budget.h"
 
 namespace ipem::apps {
@@ -30,6 +31,28 @@ std::vector<std::string> split_list(const std::string& text);
 // value. False when `name` is not one of them.
 bool parse_planner_option(const std::string& name, const std::function<std::string()>& take,
                           PlannerConfig& config, scheduler::Budget& budget);
+
+// The reading options of every command that reads a domain and a problem
+// (check, plan, validate, run): `--strict` refuses a problem that names
+// another domain, which is otherwise read with a warning;
+// `--allow-domain-mismatch`, what the flag was called when refusal was the
+// default, is that default and still accepted so that older scripts run.
+// Collects them across calls; true when `name` was one of them.
+class ReadingOptions {
+ public:
+  bool parse(const std::string& name);
+  // The reader's options; UsageError when both flags were given.
+  pddl::ReadOptions options() const;
+
+ private:
+  bool strict_ = false;
+  bool allow_mismatch_ = false;
+};
+
+inline constexpr const char* kReadingOptionsHelp =
+    "  --strict                   refuse a problem whose (:domain NAME) names another\n"
+    "                             domain (read with a warning otherwise)\n"
+    "  --allow-domain-mismatch    the default; accepted for older scripts\n";
 
 // The help lines of those options, for the commands' help texts.
 inline constexpr const char* kPlannerOptionsHelp =

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "blackboard/pddl/reader.h"
 
@@ -36,10 +37,9 @@ std::size_t ivar_actions(const bb::Domain& domain) {
 
 int run_check(const std::vector<std::string>& args, CommandIo io) {
   std::vector<std::string> files;
-  pddl::ReadOptions options;
+  ReadingOptions reading;
   for (const std::string& arg : args) {
-    if (arg == "--allow-domain-mismatch") {
-      options.allow_domain_mismatch = true;
+    if (reading.parse(arg)) {
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'");
     } else {
@@ -49,6 +49,7 @@ int run_check(const std::vector<std::string>& args, CommandIo io) {
   if (files.empty() || files.size() > 2)
     throw UsageError("expected DOMAIN and PROBLEM, found " + std::to_string(files.size()) +
                      " file arguments");
+  pddl::ReadOptions options = reading.options();
 
   auto logger = spdlog::get("ipem");
   std::vector<pddl::Diagnostic> warnings;
@@ -92,7 +93,7 @@ int run_check(const std::vector<std::string>& args, CommandIo io) {
 Command check_command() {
   return Command{
       "check", "Read and type-check a domain and a problem, and summarise them",
-      "ipem check DOMAIN [PROBLEM] [--allow-domain-mismatch]",
+      "ipem check DOMAIN [PROBLEM] [--strict]",
       "Reads a PDDL or HDDL domain and (optionally) a problem for it, checks every name,\n"
       "arity and type, and prints a summary: names, requirements and the number of types,\n"
       "constants, objects, predicates, actions, tasks, methods, initial facts, goals,\n"
@@ -101,8 +102,9 @@ Command check_command() {
       "stderr and exits 2. The language is described in docs/language.md.\n"
       "\n"
       "Options:\n"
-      "  --allow-domain-mismatch  accept a problem whose (:domain NAME) differs from the\n"
-      "                           domain's name (reported as a warning)\n",
+      "  --strict                 refuse a problem whose (:domain NAME) names another\n"
+      "                           domain (read with a warning otherwise)\n"
+      "  --allow-domain-mismatch  the default; accepted for older scripts\n",
       &run_check};
 }
 

@@ -43,6 +43,7 @@ struct PlanArguments {
 
 PlanArguments parse_arguments(const std::vector<std::string>& args) {
   PlanArguments parsed;
+  ReadingOptions reading;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     // Both "--opt VALUE" and "--opt=VALUE".
@@ -61,8 +62,7 @@ PlanArguments parse_arguments(const std::vector<std::string>& args) {
     if (name == "-o" || name == "--output") {
       parsed.output = take();
     } else if (parse_planner_option(name, take, parsed.config, parsed.budget)) {
-    } else if (name == "--allow-domain-mismatch" && !has_value) {
-      parsed.read_options.allow_domain_mismatch = true;
+    } else if (!has_value && reading.parse(name)) {
     } else if (arg.size() > 1 && arg[0] == '-') {
       throw UsageError("unknown option '" + arg + "'");
     } else {
@@ -72,6 +72,7 @@ PlanArguments parse_arguments(const std::vector<std::string>& args) {
   if (parsed.files.size() != 2)
     throw UsageError("expected DOMAIN and PROBLEM, found " + std::to_string(parsed.files.size()) +
                      " file argument" + (parsed.files.size() == 1 ? "" : "s"));
+  parsed.read_options = reading.options();
   return parsed;
 }
 
@@ -116,7 +117,7 @@ void note_information_gathering(std::ostream& err, const blackboard::PlanningTas
   std::string actions;
   for (const blackboard::ActionSchema& action : task.domain.actions)
     if (!action.ivars.empty())
-      actions += (actions.empty() ? "'" : ", '") + task.domain.symbols.name(action.name) + "'";
+      actions += (actions.empty() ? "'" : ", '") + task.domain.name_of(action) + "'";
   if (actions.empty()) return;
   err << "ipem plan: note: the domain has information-gathering actions (" << actions
       << ") whose Ivars only executing them binds; a problem that needs their answers "
@@ -213,8 +214,7 @@ Command plan_command() {
       "\n"
       "Options:\n"
       "  -o, --output FILE          write the plan to FILE instead of stdout\n" +
-      std::string(kPlannerOptionsHelp) +
-      "  --allow-domain-mismatch    accept a problem naming another domain (a warning)\n";
+      std::string(kPlannerOptionsHelp) + kReadingOptionsHelp;
   return Command{"plan", "Find a plan for a problem and print it in the IPC format",
                  "ipem plan DOMAIN PROBLEM [-o FILE] [--strategy NAME] [options]", help, &run_plan};
 }

@@ -39,6 +39,7 @@ constexpr std::uint64_t kDefaultStepLimit = 1'000'000;
 
 RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scenario_given) {
   RunArguments parsed;
+  ReadingOptions reading;
   std::vector<std::string> files;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
@@ -92,6 +93,7 @@ RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scen
     } else if (name == "--interactive" && !has_value) {
       parsed.interactive = true;
       replayable = false;
+    } else if (!has_value && reading.parse(name)) {
     } else if ((name == "--quiet" || name == "-q") && !has_value) {
       parsed.quiet = true;
       replayable = false;
@@ -113,6 +115,7 @@ RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scen
   } else {
     parsed.scenario = files[0];
   }
+  parsed.read_options = reading.options();
   if (parsed.interactive && !parsed.world_command.empty())
     throw UsageError("--interactive changes the simulated world; it cannot be used with --world");
   return parsed;
@@ -219,12 +222,21 @@ class Prompt {
 int run_scenario(const RunArguments& parsed, const fs::path& scenario_path, CommandIo io,
                  const std::vector<Intervention>* replayed, std::vector<json>* events_out) {
   sim::Scenario scenario;
+  std::vector<pddl::Diagnostic> warnings;
+  pddl::ReadOptions read_options = parsed.read_options;
+  read_options.warnings = &warnings;
+  auto print_warnings = [&] {
+    for (const pddl::Diagnostic& w : warnings)
+      io.err << w.where() << ": warning: " << w.message << "\n";
+  };
   try {
-    scenario = sim::read_scenario(scenario_path);
+    scenario = sim::read_scenario(scenario_path, read_options);
   } catch (const pddl::ReadError& e) {
+    print_warnings();
     io.err << e.diagnostic().where() << ": error: " << e.diagnostic().message << "\n";
     return kExitBadInput;
   }
+  print_warnings();
   if (parsed.effectors) scenario.settings.effectors = *parsed.effectors;
   if (parsed.seed) scenario.settings.seed = *parsed.seed;
   // The executive's copy is prepared (method preconditions become synthetic
@@ -402,7 +414,7 @@ Command run_command() {
       "why); 2 on bad input or a failing plugin.\n"
       "\n"
       "Options:\n" +
-      std::string(kRunOptionsHelp) + std::string(kPlannerOptionsHelp);
+      std::string(kRunOptionsHelp) + std::string(kPlannerOptionsHelp) + kReadingOptionsHelp;
   return Command{"run", "Plan, execute and monitor a scenario in the simulator",
                  "ipem run SCENARIO [options]", help, &run_run};
 }

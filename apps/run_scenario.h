@@ -14,6 +14,7 @@
 #include "apps/command.h"
 #include "apps/planner.h"
 #include "apps/run_trace.h"
+#include "blackboard/pddl/reader.h"
 #include "scheduler/budget.h"
 #include "scheduler/executive.h"
 
@@ -40,6 +41,8 @@ struct RunArguments {
   bool quiet = false;
   // --world "PROGRAM ARGS...": an external world over the effector protocol.
   std::vector<std::string> world_command;
+  // How the scenario's domain and problem are read (--strict).
+  pddl::ReadOptions read_options;
   // What the trace header records: every argument that decides the run.
   std::vector<std::string> replayable;
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "blackboard/pddl/reader.h"
 #include "blackboard/solution/plan_reader.h"
@@ -26,11 +27,13 @@ void print_diagnostic(std::ostream& err, const pddl::Diagnostic& d, std::string_
 
 int run_validate(const std::vector<std::string>& args, CommandIo io) {
   std::vector<std::string> files;
-  pddl::ReadOptions options;
+  ReadingOptions reading;
+  solution::PlanReadOptions plan_options;
   bool verbose = false;
   for (const std::string& arg : args) {
-    if (arg == "--allow-domain-mismatch") {
-      options.allow_domain_mismatch = true;
+    if (reading.parse(arg)) {
+    } else if (arg == "--case-sensitive") {
+      plan_options.case_sensitive_names = true;
     } else if (arg == "--verbose" || arg == "-v") {
       verbose = true;
     } else if (arg.size() > 1 && arg[0] == '-') {
@@ -42,6 +45,7 @@ int run_validate(const std::vector<std::string>& args, CommandIo io) {
   if (files.size() != 3)
     throw UsageError("expected DOMAIN, PROBLEM and PLAN, found " + std::to_string(files.size()) +
                      " file argument" + (files.size() == 1 ? "" : "s"));
+  pddl::ReadOptions options = reading.options();
 
   auto logger = spdlog::get("ipem");
   std::vector<pddl::Diagnostic> warnings;
@@ -50,11 +54,16 @@ int run_validate(const std::vector<std::string>& args, CommandIo io) {
     if (logger) logger->debug("reading {} and {}", files[0], files[1]);
     const blackboard::PlanningTask task = pddl::read_files(files[0], files[1], options);
     for (const auto& w : warnings) print_diagnostic(io.err, w, "warning");
+    warnings.clear();
     if (logger) logger->debug("reading plan {}", files[2]);
-    const solution::SolutionPlan plan = solution::read_plan_file(task, files[2]);
+    plan_options.warnings = &warnings;
+    const solution::SolutionPlan plan = solution::read_plan_file(task, files[2], plan_options);
+    for (const auto& w : warnings) print_diagnostic(io.err, w, "warning");
+    warnings.clear();
     solution::ValidateOptions validate_options;
     if (verbose) validate_options.trace = &io.out;
     const solution::Verdict verdict = solution::validate(task, plan, validate_options);
+    for (const std::string& w : verdict.warnings) io.err << files[2] << ": warning: " << w << "\n";
     io.out << verdict.str() << "\n";
     return verdict.valid ? kExitOk : kExitInvalidPlan;
   } catch (const pddl::ReadError& e) {
@@ -69,7 +78,7 @@ int run_validate(const std::vector<std::string>& args, CommandIo io) {
 Command validate_command() {
   return Command{
       "validate", "Check that a plan solves a problem, independently of the planner",
-      "ipem validate DOMAIN PROBLEM PLAN [--allow-domain-mismatch] [--verbose]",
+      "ipem validate DOMAIN PROBLEM PLAN [--strict] [--case-sensitive] [--verbose]",
       "Reads a domain, a problem and a plan, and checks the plan with ground states only\n"
       "(closed world: apply deletes, then adds). A PDDL problem takes one '(action arg ...)'\n"
       "per line; a problem with an initial task network takes the IPC 2020 HTN format\n"
@@ -78,10 +87,16 @@ Command validate_command() {
       "Prints 'valid' and exits 0, or 'plan is not valid: ' and the first violation\n"
       "and exits 1. Input that cannot be read is reported as 'FILE:LINE:COL: error:\n"
       "MESSAGE' on stderr with exit 2. The formats and rules are in docs/plans.md.\n"
+      "Warnings on stderr name what the IPC 2020 HTN verifier would reject although the\n"
+      "plan is valid: a name not spelled as declared (the verifier compares names as\n"
+      "written), and a root or method line that lists its tasks in an order the\n"
+      "network's orderings do not allow (the verifier matches them in that order).\n"
       "\n"
       "Options:\n"
-      "  --allow-domain-mismatch  accept a problem whose (:domain NAME) differs from the\n"
-      "                           domain's name (reported as a warning)\n"
+      "  --strict                 refuse a problem whose (:domain NAME) names another\n"
+      "                           domain (read with a warning otherwise)\n"
+      "  --allow-domain-mismatch  the default; accepted for older scripts\n"
+      "  --case-sensitive         refuse a plan whose names are not spelled as declared\n"
       "  --verbose, -v            print every step's state change before the verdict\n",
       &run_validate};
 }

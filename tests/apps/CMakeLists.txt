@@ -14,7 +14,7 @@ add_dependencies(plan_cli_tests ipem
 
 # `ipem run`, `ipem demo` and `ipem replay` end to end: the real binary
 # with every plugin an executive loads.
-ipem_add_test(run_cli_tests SOURCES run_cli_test.cc run_cli_errors_test.cc
+ipem_add_test(run_cli_tests SOURCES run_cli_test.cc run_cli_errors_test.cc domain_name_cli_test.cc
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(run_cli_tests PRIVATE
   IPEM_THROWING_PLUGIN="$<TARGET_FILE:ipem_plugin_test_throwing>"

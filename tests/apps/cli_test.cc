@@ -79,23 +79,36 @@ TEST(Cli, InputErrorsGoToStderrWithExitCode2) {
   EXPECT_EQ(r.err, domain + ":9:19: error: undefined predicate 'onn'\n");
 
   const std::string problem = example("errors/wrong_domain.pddl");
-  r = ipem({"check", example("blocks/domain.pddl"), problem});
+  r = ipem({"check", "--strict", example("blocks/domain.pddl"), problem});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err,
-            problem +
-                ":4:12: error: problem is for domain 'logistics', but the domain is 'blocks' "
-                "(--allow-domain-mismatch reads it anyway)\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, problem +
+                       ":4:12: error: problem is for domain 'logistics', but the domain is "
+                       "'blocks' (refused under --strict)\n");
 }
 
-TEST(Cli, AllowedDomainMismatchIsAWarning) {
+// Every competition tool reads a problem that names another domain, and so
+// does ipem, saying so once; --allow-domain-mismatch, once needed for
+// that, is still accepted.
+TEST(Cli, ADomainMismatchIsAWarning) {
   const std::string problem = example("errors/wrong_domain.pddl");
-  const Result r =
-      ipem({"check", "--allow-domain-mismatch", example("blocks/domain.pddl"), problem});
-  EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(r.err, problem +
-                       ":4:12: warning: problem is for domain 'logistics', but the domain is "
-                       "'blocks'\n");
-  EXPECT_TRUE(r.out.ends_with("\nok\n"));
+  for (const auto& extra : std::vector<std::vector<std::string>>{{}, {"--allow-domain-mismatch"}}) {
+    std::vector<std::string> args{"check", example("blocks/domain.pddl"), problem};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = ipem(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, problem +
+                         ":4:12: warning: problem is for domain 'logistics', but the domain is "
+                         "'blocks' (read anyway; --strict refuses it)\n");
+    EXPECT_TRUE(r.out.ends_with("\nok\n"));
+  }
+  const Result both = ipem(
+      {"check", "--strict", "--allow-domain-mismatch", example("blocks/domain.pddl"), problem});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_TRUE(
+      both.err.starts_with("ipem: check: --strict and --allow-domain-mismatch contradict "
+                           "each other\n"))
+      << both.err;
 }
 
 TEST(Cli, MissingFileIsReportedWithoutPosition) {
@@ -120,7 +133,7 @@ TEST(Cli, WrongUsageExitsWith2AndShowsUsage) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err,
             "ipem: check: expected DOMAIN and PROBLEM, found 0 file arguments\n"
-            "Usage: ipem check DOMAIN [PROBLEM] [--allow-domain-mismatch]\n"
+            "Usage: ipem check DOMAIN [PROBLEM] [--strict]\n"
             "Run 'ipem check --help' for more.\n");
 
   r = ipem({"check", "--bogus", "a", "b"});
@@ -157,9 +170,9 @@ TEST(Cli, HelpListsTheCommandsFromTheTable) {
        std::vector<std::vector<std::string>>{{"check", "--help"}, {"help", "check"}}) {
     const Result r = ipem(args);
     EXPECT_EQ(r.exit_code, 0);
-    EXPECT_TRUE(r.out.starts_with("Usage: ipem check DOMAIN [PROBLEM] [--allow-domain-mismatch]\n"))
-        << r.out;
-    EXPECT_NE(r.out.find("--allow-domain-mismatch  accept"), std::string::npos);
+    EXPECT_TRUE(r.out.starts_with("Usage: ipem check DOMAIN [PROBLEM] [--strict]\n")) << r.out;
+    EXPECT_NE(r.out.find("--strict                 refuse"), std::string::npos);
+    EXPECT_NE(r.out.find("--allow-domain-mismatch  the default"), std::string::npos);
   }
   const Result r = ipem({"help", "nothing"});
   EXPECT_EQ(r.exit_code, 2);

@@ -58,10 +58,11 @@ TEST(PlanCliErrors, MalformedDomainsAreReportedWithTheirPosition) {
   EXPECT_TRUE(r.err.starts_with(paren + ":6:62: error: unbalanced parentheses")) << r.err;
 
   const std::string mismatch = example("errors/wrong_domain.pddl");
-  r = ipem({"plan", blocks_domain(), mismatch});
+  r = ipem({"plan", "--strict", blocks_domain(), mismatch});
   expect_refused(r);
-  EXPECT_TRUE(r.err.starts_with(mismatch + ":4:12: error: problem is for domain 'logistics'"))
-      << r.err;
+  EXPECT_EQ(r.err, mismatch +
+                       ":4:12: error: problem is for domain 'logistics', but the domain is "
+                       "'blocks' (refused under --strict)\n");
 }
 
 TEST(PlanCliErrors, UnknownStrategyListsTheFoundOnes) {

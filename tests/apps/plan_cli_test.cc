@@ -5,9 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/apps/plan_cli_support.h"
@@ -27,7 +31,11 @@ const std::vector<Problem>& solvable_problems() {
       {"blocks/domain.pddl", "blocks/figure1.pddl", false},
       {"blocks/domain.pddl", "blocks/figure1-baby.pddl", false},
       {"transport/domain.hddl", "transport/two-packages.hddl", true},
-      {"blocks-arm/domain.pddl", "blocks-arm/sussman.pddl", false}};
+      {"blocks-arm/domain.pddl", "blocks-arm/sussman.pddl", false},
+      // Names in mixed case, networks ordered against their writing order.
+      {"courier/domain.hddl", "courier/ordered.hddl", true},
+      {"spacing/domain.pddl", "spacing/taxi.pddl", false},
+      {"supertypes/domain.pddl", "supertypes/milk-run.pddl", false}};
   return problems;
 }
 
@@ -92,9 +100,15 @@ TEST(PlanCli, EveryExampleIsSolvedWithAPlanThatValidates) {
       // Statistics only: no warning, no message.
       EXPECT_EQ(statistics_lines(written.err), lines_of(written.err));
 
-      const Result valid = ipem({"validate", example(p.domain), example(p.problem), file});
+      // The round trip: read back with names compared as written, as the
+      // IPC 2020 verifier reads it, the plan is valid and draws no warning
+      // (no name spelled otherwise, no line in an order its network does
+      // not allow).
+      const Result valid =
+          ipem({"validate", "--case-sensitive", example(p.domain), example(p.problem), file});
       EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
       EXPECT_EQ(valid.out, "valid\n");
+      EXPECT_EQ(valid.err, "");
 
       const Result printed = ipem(plan_args(p, strategy));
       EXPECT_EQ(printed.exit_code, 0) << printed.err;
@@ -102,6 +116,81 @@ TEST(PlanCli, EveryExampleIsSolvedWithAPlanThatValidates) {
       std::filesystem::remove(file);
     }
   }
+}
+
+// The IPC 2020 verifier's reading of a plan ipem prints: the root line and
+// every method line in an order the network's orderings allow, names as
+// declared. IPC 2020's total-order Transport orders its initial tasks
+// against their writing order (pfile02: task2 < task1 < task0); its
+// partial-order Transport names another domain (`domain_htn`), which is
+// read with that one warning. The plans, read back with names compared as
+// written, validate without any other warning. Skipped without the shared
+// benchmarks.
+TEST(PlanCli, SharedTransportPlansListTasksAsTheirNetworksOrderThem) {
+  const fs::path hddl = fs::path(IPEM_SHARED_BENCHMARKS) / "hddl";
+  if (!fs::is_directory(hddl / "transport-to") || !fs::is_directory(hddl / "transport-po"))
+    GTEST_SKIP() << "shared benchmarks not found at " << hddl;
+  for (const char* collection : {"transport-to", "transport-po"}) {
+    for (const char* name : {"pfile01", "pfile02", "pfile03", "pfile04", "pfile05"}) {
+      const std::string stem = name;
+      SCOPED_TRACE(std::string(collection) + "/" + stem);
+      const std::string domain = (hddl / collection / "domain.hddl").string();
+      const std::string problem = (hddl / collection / (stem + ".hddl")).string();
+      const std::string file = temp_path(stem + ".plan");
+      const Result planned = ipem({"plan", domain, problem, "-o", file, "--time-limit", "60"});
+      ASSERT_EQ(planned.exit_code, 0) << planned.err;
+      const Result valid = ipem({"validate", "--case-sensitive", domain, problem, file});
+      EXPECT_EQ(valid.exit_code, 0) << valid.out << valid.err;
+      EXPECT_EQ(valid.out, "valid\n");
+      const std::size_t mismatch = std::string(collection) == "transport-po" ? 1 : 0;
+      EXPECT_EQ(occurrences(valid.err, "warning:"), mismatch) << valid.err;
+      EXPECT_EQ(occurrences(valid.err, "problem is for domain"), mismatch) << valid.err;
+      std::filesystem::remove(file);
+    }
+  }
+}
+
+// ThreeParcels orders its deliveries task2 < task1 < task0 and M-Deliver
+// its subtasks Leg1 < Grab < Leg2 < Drop, both against their writing order;
+// the plan lists them in those orders, with every name as declared.
+TEST(PlanCli, TheCourierPlanListsTasksInNetworkOrderWithDeclaredNames) {
+  const Result r = ipem({"plan", example("courier/domain.hddl"), example("courier/ordered.hddl")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::map<std::string, std::string> task_of;  // id -> "name args" of its line
+  std::vector<std::string> roots;
+  std::vector<std::pair<std::string, std::vector<std::string>>> deliveries;
+  for (const std::string& line : lines_of(r.out)) {
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string word; words >> word;) w.push_back(word);
+    if (w.empty() || w[0] == "==>" || w[0] == "<==") continue;
+    if (w[0] == "root") {
+      roots.assign(w.begin() + 1, w.end());
+      continue;
+    }
+    const auto arrow = std::find(w.begin(), w.end(), "->");
+    std::string call;
+    for (auto it = w.begin() + 1; it != arrow; ++it) call += (call.empty() ? "" : " ") + *it;
+    task_of[w[0]] = call;
+    if (arrow != w.end() && arrow + 1 != w.end() && *(arrow + 1) == "M-Deliver")
+      deliveries.push_back({w[0], std::vector<std::string>(arrow + 2, w.end())});
+  }
+  std::vector<std::string> root_tasks;
+  for (const std::string& id : roots) root_tasks.push_back(task_of[id]);
+  EXPECT_EQ(root_tasks, (std::vector<std::string>{"Deliver ParcelC Depot", "Deliver ParcelB Market",
+                                                  "Deliver ParcelA GroundStation2"}))
+      << r.out;
+  ASSERT_EQ(deliveries.size(), 3u) << r.out;
+  for (const auto& [id, children] : deliveries) {
+    std::vector<std::string> heads;
+    for (const std::string& child : children)
+      heads.push_back(task_of[child].substr(0, task_of[child].find(' ')));
+    EXPECT_EQ(heads, (std::vector<std::string>{"GoTo", "PickUp", "GoTo", "DropOff"}))
+        << task_of[id] << "\n"
+        << r.out;
+  }
+  // Compound ids are numbered depth-first in the order listed.
+  EXPECT_EQ(roots.front(), std::to_string(action_count(r.out))) << r.out;
 }
 
 // The validation above means something: the same plan without its last
@@ -268,7 +357,7 @@ TEST(PlanCli, HelpListsAndDescribesPlan) {
              "-o, --output FILE", "--strategy NAME", "--strategy-option K=V",
              "--ks-option SOURCE.K=V", "--knowledge-sources A,B", "--threads N",
              "--time-limit SECONDS", "--step-limit N", "--memory-limit MIB",
-             "--on-plugin-failure P", "--plugins DIR", "--allow-domain-mismatch"})
+             "--on-plugin-failure P", "--plugins DIR", "--strict", "--allow-domain-mismatch"})
       EXPECT_NE(r.out.find("\n  " + option + " "), std::string::npos) << option;
   }
 }

@@ -67,22 +67,67 @@ TEST(ValidateCommand, VerbosePrintsTheStateChanges) {
             "valid\n");
 }
 
-TEST(ValidateCommand, DomainMismatchNeedsTheOption) {
+TEST(ValidateCommand, DomainMismatchIsAWarningUnlessStrict) {
   std::string problem = test_support::read_whole_file(kSussman);
   problem.replace(problem.find("(:domain blocks)"), 16, "(:domain blocks-2)");
   const std::filesystem::path renamed =
       std::filesystem::path(::testing::TempDir()) / "ipem_validate_renamed_domain.pddl";
   std::ofstream(renamed) << problem;
   const std::string plan = plan_file("blocks/sussman.plan");
-  const CommandRun strict = ipem({"validate", kBlocks, renamed.string(), plan});
+  const CommandRun strict = ipem({"validate", "--strict", kBlocks, renamed.string(), plan});
   EXPECT_EQ(strict.exit_code, 2);
-  EXPECT_NE(strict.err.find(": error: "), std::string::npos) << strict.err;
-  EXPECT_NE(strict.err.find("blocks-2"), std::string::npos) << strict.err;
-  const CommandRun lenient =
-      ipem({"validate", "--allow-domain-mismatch", kBlocks, renamed.string(), plan});
-  EXPECT_EQ(lenient.exit_code, 0) << lenient.err;
-  EXPECT_EQ(lenient.out, "valid\n");
-  EXPECT_NE(lenient.err.find(": warning: "), std::string::npos) << lenient.err;
+  EXPECT_EQ(strict.out, "");
+  EXPECT_EQ(strict.err, renamed.string() +
+                            ":4:12: error: problem is for domain 'blocks-2', but the domain is "
+                            "'blocks' (refused under --strict)\n");
+  for (const char* option : {"--allow-domain-mismatch", "--verbose"}) {
+    const CommandRun lenient = ipem({"validate", option, kBlocks, renamed.string(), plan});
+    EXPECT_EQ(lenient.exit_code, 0) << lenient.err;
+    EXPECT_TRUE(lenient.out.ends_with("valid\n")) << lenient.out;
+    EXPECT_EQ(lenient.err, renamed.string() +
+                               ":4:12: warning: problem is for domain 'blocks-2', but the domain "
+                               "is 'blocks' (read anyway; --strict refuses it)\n");
+  }
+}
+
+// What the IPC 2020 verifier would reject in a valid plan is a warning on
+// stderr; --case-sensitive refuses a name not spelled as declared.
+TEST(ValidateCommand, WarnsOfWhatTheIpcVerifierRejects) {
+  const std::string domain = domain_file("courier/domain.hddl");
+  const std::string problem = domain_file("courier/ordered.hddl");
+  const CommandRun good = ipem(
+      {"validate", "--case-sensitive", domain, problem, plan_file("courier/three-parcels.plan")});
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_EQ(good.out, "valid\n");
+  EXPECT_EQ(good.err, "");
+
+  const std::string as_written = plan_file("courier/three-parcels-as-written.plan");
+  const CommandRun order = ipem({"validate", domain, problem, as_written});
+  EXPECT_EQ(order.exit_code, 0) << order.err;
+  EXPECT_EQ(order.out, "valid\n");
+  EXPECT_EQ(order.err,
+            as_written +
+                ": warning: the root line lists the initial tasks in an order that the initial "
+                "task network does not allow, which the IPC 2020 verifier rejects (task 13 "
+                "(Deliver ParcelB Market) is written before task 12 (Deliver ParcelC Depot), but "
+                "the initial task network orders (< task2 task1))\n");
+
+  const std::string lower = plan_file("courier/three-parcels-lower-case.plan");
+  const CommandRun spelled = ipem({"validate", domain, problem, lower});
+  EXPECT_EQ(spelled.exit_code, 0) << spelled.err;
+  EXPECT_EQ(spelled.out, "valid\n");
+  const std::string tail =
+      ": the IPC 2020 HTN verifier, which compares names as written, rejects it\n";
+  EXPECT_EQ(spelled.err, lower + ":5:3: warning: action 'drive' is declared as 'Drive'" + tail +
+                             lower + ":5:9: warning: object 'van1' is declared as 'Van1'" + tail +
+                             lower + ":19:24: warning: method 'M-drive' is declared as 'M-Drive'" +
+                             tail);
+  const CommandRun refused = ipem({"validate", "--case-sensitive", domain, problem, lower});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.out, "");
+  EXPECT_EQ(refused.err, lower +
+                             ":5:3: error: action 'drive' is declared as 'Drive' (names are "
+                             "compared as written)\n");
 }
 
 TEST(ValidateCommand, UsageErrors) {
@@ -103,6 +148,8 @@ TEST(ValidateCommand, IsListedWithItsHelp) {
   EXPECT_NE(list.out.find("  validate "), std::string::npos) << list.out;
   const CommandRun help = ipem({"validate", "--help"});
   EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--strict"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--case-sensitive"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("--allow-domain-mismatch"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("--verbose"), std::string::npos) << help.out;
 }
