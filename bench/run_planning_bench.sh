@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Planning benchmark harness: runs `ipem plan` on a suite of IPC problems,
-# checks every plan it writes with `ipem validate`, and prints one Markdown
-# table row per problem plus a summary line.
+# checks every plan it writes with `ipem validate` (and with the
+# competition's own validator when one is on the PATH), and prints one
+# Markdown table row per problem plus a summary line.
 #
 # Bash and coreutils only (timeout, mktemp, date, sort) plus awk: a minimal
 # Debian 12 has no python3, and the harness must run wherever ipem builds.
@@ -26,10 +27,13 @@ usage() {
 Usage: bench/run_planning_bench.sh [options]
 
 Runs 'ipem plan' on every problem of a benchmark suite, validates each plan it
-writes with 'ipem validate', and prints a Markdown table (problem, solved,
-status, valid, time, wall, plan length, plans expanded, peak memory) and a
-summary line. Progress goes to stderr; each run's command, stderr and plan are
-kept in a work directory (mktemp -d) whose path is printed.
+writes with 'ipem validate' and, when one is on the PATH, with the
+competition's validator (VAL's 'Validate' for PDDL, the IPC 2020 verifier
+'pandaPIparser --verify' for HDDL), and prints a Markdown table (problem,
+solved, status, valid, external, time, wall, plan length, plans expanded, peak
+memory) and a summary line. Progress goes to stderr; each run's command,
+stderr and plan are kept in a work directory (mktemp -d) whose path is
+printed.
 
 Options:
   --ipem PATH          the ipem binary (default: build/release/bin/ipem)
@@ -268,16 +272,12 @@ run_one() { # INDEX
   dir="$work/$(printf '%03d' "$((i + 1))")-${name//\//_}"
   mkdir -p "$dir"
 
+  # A problem naming another domain (IPC 2020's HDDL problems often do) is
+  # read with a warning, as the competition tools read it.
   local args=(plan "$domain" "$problem" -o "$dir/plan" --time-limit "$time_limit")
   local validate_args=(validate "$domain" "$problem" "$dir/plan")
   [[ -n "$strategy" ]] && args+=(--strategy "$strategy")
   [[ -n "$threads" ]] && args+=(--threads "$threads")
-  # The IPC 2020 HDDL problems name a domain other than the one in their
-  # domain file, so the readers must be told to accept that.
-  if [[ "$problem" == *.hddl ]]; then
-    args+=(--allow-domain-mismatch)
-    validate_args+=(--allow-domain-mismatch)
-  fi
   args+=("${plan_args[@]}")
   printf '%q ' "$ipem" "${args[@]}" >"$dir/command"
   echo >>"$dir/command"
@@ -296,7 +296,7 @@ run_one() { # INDEX
   end="$(now)"
   echo "$rc" >"$dir/exit_code"
 
-  local status_line status solved=no valid=- state
+  local status_line status solved=no valid=- external="" state
   status_line="$(stat_value status "$dir/stderr")"
   status="${status_line%% (*}"
   if ((rc == 0)) && [[ "$status" == solved ]]; then
@@ -311,6 +311,7 @@ run_one() { # INDEX
       2) valid="error (exit 2)" ;;
       *) valid="$(describe_abnormal_exit "$vrc")" ;;
     esac
+    external="$(external_verdict "$domain" "$problem" "$dir/plan" "$dir/external.out")"
   elif ((rc == 0)); then
     state="exit 0 but status '${status_line:-missing}'"
   elif ((rc == 1)) && [[ -n "$status" ]]; then
@@ -329,11 +330,46 @@ run_one() { # INDEX
   wall="$(awk -v s="$start" -v e="$end" 'BEGIN { printf "%.3f", e - s }')"
   # A '|' would split a Markdown cell.
   state="${state//|//}"
-  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$solved" "${state:--}" "$valid" \
-    "${time_s% s}" "$wall" "${length:--}" "${expanded:--}" "${memory% MiB}" \
-    "$(stat_value strategy "$dir/stderr")" >"$dir/result"
+  printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$solved" "${state:--}" \
+    "$valid" "${time_s% s}" "$wall" "${length:--}" "${expanded:--}" "${memory% MiB}" \
+    "$(stat_value strategy "$dir/stderr")" "$external" >"$dir/result"
 
-  echo "[$((i + 1))/$total] $name: ${state:-solved, valid: $valid} (${wall} s wall)" >&2
+  echo "[$((i + 1))/$total] $name: ${state:-solved, valid: $valid${external:+, external: $external}}" \
+    "(${wall} s wall)" >&2
+}
+
+# ---------------------------------------------------------------------------
+# The competitions' own validators, each for its language, when on the PATH:
+# VAL's `Validate DOMAIN PROBLEM PLAN` for PDDL (prints "Plan valid"), the
+# IPC 2020 HTN verifier `pandaPIparser --verify DOMAIN PROBLEM PLAN` for
+# HDDL (prints "Plan verification result: true", coloured). Their exit codes
+# do not tell an invalid plan from a valid one in every version, so their
+# words do.
+
+external_validator() { # PROBLEM -> the program's name, or nothing
+  local program=Validate
+  [[ "$1" == *.hddl ]] && program=pandaPIparser
+  command -v "$program" >/dev/null 2>&1 && echo "$program"
+}
+
+external_verdict() { # DOMAIN PROBLEM PLAN OUT -> yes | no | error (...) | nothing
+  local program rc
+  program="$(external_validator "$2")"
+  [[ -n "$program" ]] || return 0
+  local command=("$program" "$1" "$2" "$3")
+  [[ "$program" == pandaPIparser ]] && command=("$program" --verify "$1" "$2" "$3")
+  timeout -k 5 "$guard" "${command[@]}" </dev/null >"$4" 2>&1
+  rc=$?
+  if ((rc == 124 || rc == 137)); then
+    echo "hung (killed after ${guard} s)"
+  elif sed 's/\x1b\[[0-9;]*m//g' "$4" | grep -Eq '^Plan valid|Plan verification result: true'; then
+    echo yes
+  elif sed 's/\x1b\[[0-9;]*m//g' "$4" |
+    grep -Eqi 'Plan (invalid|failed|verification result: false)|Goal not satisfied'; then
+    echo no
+  else
+    echo "error (exit $rc)"
+  fi
 }
 
 stop_all() {
@@ -365,14 +401,14 @@ trap - INT TERM
 # The report.
 
 results="$work/results.tsv"
-printf 'problem\tsolved\tstatus\tvalid\ttime_s\twall_s\tplan_length\tplans_expanded\tpeak_memory_mib\tstrategy\n' \
+printf 'problem\tsolved\tstatus\tvalid\ttime_s\twall_s\tplan_length\tplans_expanded\tpeak_memory_mib\tstrategy\texternal\n' \
   >"$results"
 for ((i = 0; i < total; i++)); do
   result="$work/$(printf '%03d' "$((i + 1))")-${names[$i]//\//_}/result"
   if [[ -f "$result" ]]; then
     cat "$result"
   else
-    printf '%s\tno\tharness error (no result)\t-\t\t\t-\t-\t\t\n' "${names[$i]}"
+    printf '%s\tno\tharness error (no result)\t-\t\t\t-\t-\t\t\t\n' "${names[$i]}"
   fi
 done >>"$results"
 
@@ -384,6 +420,18 @@ fi
 suite_shown="issue-3 suite"
 ((run_all)) && suite_shown="all problems"
 
+external_validators_shown() {
+  local shown=() program
+  for program in Validate pandaPIparser; do
+    command -v "$program" >/dev/null 2>&1 && shown+=("$program ($(command -v "$program"))")
+  done
+  if ((${#shown[@]} == 0)); then
+    echo "none on the PATH (the external column is empty)"
+  else
+    printf '%s\n' "${shown[@]}" | paste -sd ',' | sed 's/,/, /g'
+  fi
+}
+
 report() {
   echo "## Planning benchmark, $(date '+%Y-%m-%d %H:%M')"
   echo
@@ -393,12 +441,13 @@ report() {
   ((${#plan_args[@]} > 0)) && extra="; extra arguments: ${plan_args[*]}"
   echo "- strategy: $strategy_shown; time limit ${time_limit} s (guard ${guard} s);" \
     "threads: ${threads:-default}; ${jobs} at once on ${cores} cores$extra"
+  echo "- external validators: $(external_validators_shown)"
   echo "- runs kept in \`$work\`"
   echo
-  echo "| problem | solved | status | valid | time (s) | wall (s) | plan length | plans expanded | peak memory (MiB) |"
-  echo "|---|---|---|---|--:|--:|--:|--:|--:|"
+  echo "| problem | solved | status | valid | external | time (s) | wall (s) | plan length | plans expanded | peak memory (MiB) |"
+  echo "|---|---|---|---|---|--:|--:|--:|--:|--:|"
   awk -F'\t' 'NR > 1 {
-    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4,
+    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $11,
       ($5 == "" ? "-" : $5), ($6 == "" ? "-" : $6), $7, $8, ($9 == "" ? "-" : $9)
   }' "$results"
   echo
@@ -406,9 +455,11 @@ report() {
     n++
     if ($2 == "yes") { solved++; solved_time += $5 }
     if ($4 == "yes") valid++
+    if ($11 != "") { checked++; if ($11 == "yes") external++ }
   } END {
     printf "**Summary:** solved %d/%d, valid %d/%d", solved, n, valid, n
     if (solved > valid) printf " (%d solved plan(s) failed validation)", solved - valid
+    if (checked > 0) printf ", externally valid %d/%d checked", external, checked
     printf "; planner time over solved problems %.3f s.\n", solved_time
   }' "$results"
 }
