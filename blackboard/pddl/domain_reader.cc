@@ -156,9 +156,7 @@ void read_types(DomainContext& c, const Node& section) {
         c.source.fail(*entry.type, "type 'object' is the root of the hierarchy and has no parent");
       continue;
     }
-    const Symbol symbol = d.types[id].name;
     explicit_type[id] = true;
-    c.type_declared_at.emplace(symbol, entry.name->position);
     if (parents.empty()) parents.push_back(0);
     std::vector<TypeId>& have = d.types[id].parents;
     for (TypeId parent : parents) {
@@ -269,7 +267,7 @@ Domain read_domain_form(const Source& source, const Node& root, std::vector<Diag
   Domain domain;
   read_header(source, root, domain);
   const Sections sections = classify(source, root);
-  DomainContext context{source, domain, DomainIndex{}, warnings, {}, {}};
+  DomainContext context{source, domain, DomainIndex{}, warnings, {}};
 
   if (sections.requirements) read_requirements(source, *sections.requirements, domain.requirements);
   const Symbol object = domain.symbols.intern("object");

@@ -22,9 +22,8 @@ struct DomainContext {
   blackboard::Domain& domain;
   DomainIndex index;
   std::vector<Diagnostic>* warnings = nullptr;  // may be null
-  // Where types and predicates were declared, for "first defined at"
-  // (their own tables have no location).
-  std::unordered_map<blackboard::Symbol, Position> type_declared_at;
+  // Where predicates were declared, for "first defined at" (their table
+  // has no location).
   std::unordered_map<blackboard::Symbol, Position> predicate_declared_at;
 
   void warn(Position at, std::string message) const;

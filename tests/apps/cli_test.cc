@@ -111,6 +111,20 @@ TEST(Cli, ADomainMismatchIsAWarning) {
       << both.err;
 }
 
+// The refusals that come with the lenient readings: a '?' naming no
+// variable, a cycle closed by a second parent.
+TEST(Cli, LenientReadingsStillRefuseWhatTheyCannotRead) {
+  const std::string question = example("errors/lone_question_mark.pddl");
+  Result r = ipem({"check", question});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err, question + ":7:25: error: expected a variable name after '?'\n");
+  const std::string cycle = example("errors/cyclic_supertypes.pddl");
+  r = ipem({"check", cycle});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, cycle + ":6:11: error: cyclic type hierarchy: vehicle - van - vehicle\n");
+}
+
 TEST(Cli, MissingFileIsReportedWithoutPosition) {
   const std::string missing = example("missing.pddl");
   const Result r = ipem({"check", missing, missing});
