@@ -8,6 +8,10 @@ add_library(ipem_plugins_common STATIC
   grounding.cc
   forward_search.cc
   ground_search.cc
+  ff_heuristic.cc
+  invariants.cc
+  landmarks.cc
+  landmark_count.cc
   ground_task.cc
   search_space.cc
   htn_search.cc

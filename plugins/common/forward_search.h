@@ -1,12 +1,18 @@
 #pragma once
 // A state-space planner the plan-space strategies use as a guide: greedy
-// best-first search over ground states with the FF heuristic and helpful
-// actions (Hoffmann & Nebel 2001; the lazy "preferred operator" queues of
-// Fast Downward's LAMA setting, Richter & Westphal 2010), returning one
-// sequential plan. The best-first strategy then follows its causal
-// structure through the plan space (best_first.h), so the partial plan it
-// builds on the blackboard is a deordering of this sequence wherever the
-// two agree.
+// best-first search over ground states in the manner of LAMA (Richter &
+// Westphal 2010): the FF heuristic (Hoffmann & Nebel 2001) and the
+// landmark count in alternation, each with its preferred operators (h_FF's
+// helpful actions, the actions reaching LM-count's next landmarks) in lazy
+// queues that are boosted on progress, and a type-based queue besides;
+// returning one sequential plan. Landmarks, their orderings and the mutex
+// invariants those need are found per search (landmarks.h, invariants.h).
+// When the landmarks order goals (one reasonably before another), the
+// first plan follows that goal agenda: searches to ever more of the goals,
+// level by level (ground_search.h). The best-first strategy then follows
+// the plan's causal structure through the plan space (best_first.h), so
+// the partial plan it builds on the blackboard is a deordering of this
+// sequence wherever the two agree.
 //
 // Grounding: every instance of a non-synthetic action whose positive
 // preconditions are reachable under the delete relaxation from the given
@@ -16,11 +22,16 @@
 // the state is false.
 //
 // Plan quality: the first plan comes from greedy search; weighted passes
-// (g + w * h_FF for w = 5, 3, 2, 1, lazy, reopening states reached on a
-// shorter path, cut at the best length so far) then look for shorter ones
-// within their own budget, as LAMA's restarts do, and every plan found is
-// shortened by greedy action elimination (leave out an action and what
-// then no longer applies, keep it if the goals still hold).
+// (g + w * h for w = 5, 3, 2, 1 and both heuristics, lazy, reopening
+// states reached on a shorter path, cut at the best length so far) then
+// look for shorter ones within their own budget, as LAMA's restarts do,
+// and every plan found is shortened by greedy action elimination (leave
+// out an action and what then no longer applies, keep it if the goals
+// still hold).
+//
+// Determinism: the same task, state and goals give the same plan and
+// expansions (the type-based queue draws from a generator with a fixed
+// seed); only the deadline depends on the clock.
 //
 // Cost: one call grounds once and searches until a plan is found, the
 // state space is exhausted (kExhausted) or the expansion limit is reached
@@ -77,6 +88,12 @@ struct ForwardSearchLimits {
   // cheap but whose states are costly to evaluate (many ground actions),
   // the passes then cost about what the plan did, not a fixed budget.
   std::optional<double> improvement_ratio;
+  // When set, the improvement passes may also expand at most this many
+  // states times the task's ground actions, together: every state costs
+  // about that much to evaluate, so on a task with many ground actions the
+  // passes get fewer states and cost about as much time as on a small one,
+  // while small tasks keep their whole improvement_expansions.
+  std::optional<std::uint64_t> improvement_work;
 
   // Limits on expansions alone.
   static ForwardSearchLimits at_most(std::size_t expansions, std::size_t improvement = 20000) {

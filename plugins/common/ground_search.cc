@@ -1,10 +1,12 @@
 #include "plugins/common/ground_search.h"
 
 #include <algorithm>
-#include <deque>
-#include <functional>
-#include <unordered_set>
+#include <optional>
 #include <utility>
+
+#include "plugins/common/landmark_count.h"
+#include "plugins/common/landmarks.h"
+#include "plugins/common/search_queues.h"
 
 namespace ipem::plugins::common::ground {
 
@@ -14,102 +16,6 @@ void sort_unique(std::vector<std::uint32_t>& ids) {
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
 }
-
-// States as bitsets of `words` words, stored back to back; each distinct
-// state once, with the state and action it was first reached by.
-class StateRegistry {
- public:
-  explicit StateRegistry(std::size_t words) : words_(words), ids_(1024, Hash{this}, Equal{this}) {}
-  // The hash set refers back to the registry.
-  StateRegistry(const StateRegistry&) = delete;
-  StateRegistry& operator=(const StateRegistry&) = delete;
-
-  std::size_t words() const { return words_; }
-  const std::uint64_t* state(std::uint32_t id) const { return &pool_[id * words_]; }
-  std::uint64_t* scratch() {
-    pool_.resize((parent_.size() + 1) * words_);
-    return &pool_[parent_.size() * words_];
-  }
-  // Registers the state in scratch(), reached by `action` from `parent`
-  // after `depth` steps; for a state already known, its id and false.
-  std::pair<std::uint32_t, bool> insert_scratch(std::uint32_t parent, std::uint32_t action,
-                                                std::uint32_t depth) {
-    const auto id = static_cast<std::uint32_t>(parent_.size());
-    parent_.push_back(parent);
-    action_.push_back(action);
-    depth_.push_back(depth);
-    const auto [it, inserted] = ids_.insert(id);
-    if (inserted) return {id, true};
-    parent_.pop_back();
-    action_.pop_back();
-    depth_.pop_back();
-    pool_.resize(parent_.size() * words_);
-    return {*it, false};
-  }
-  // A shorter way to a known state.
-  void reparent(std::uint32_t id, std::uint32_t parent, std::uint32_t action, std::uint32_t depth) {
-    parent_[id] = parent;
-    action_[id] = action;
-    depth_[id] = depth;
-  }
-  std::uint32_t parent(std::uint32_t id) const { return parent_[id]; }
-  std::uint32_t action(std::uint32_t id) const { return action_[id]; }
-  std::uint32_t depth(std::uint32_t id) const { return depth_[id]; }
-
- private:
-  struct Hash {
-    const StateRegistry* registry;
-    std::size_t operator()(std::uint32_t id) const {
-      std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-      const std::uint64_t* s = registry->state(id);
-      for (std::size_t w = 0; w < registry->words_; ++w) {
-        h ^= s[w] + 0x9e3779b97f4a7c15ULL + (h << 6) + (h >> 2);
-        h *= 0xff51afd7ed558ccdULL;
-      }
-      return static_cast<std::size_t>(h ^ (h >> 33));
-    }
-  };
-  struct Equal {
-    const StateRegistry* registry;
-    bool operator()(std::uint32_t a, std::uint32_t b) const {
-      return std::equal(registry->state(a), registry->state(a) + registry->words_,
-                        registry->state(b));
-    }
-  };
-
-  std::size_t words_;
-  std::vector<std::uint64_t> pool_;
-  std::vector<std::uint32_t> parent_, action_, depth_;
-  std::unordered_set<std::uint32_t, Hash, Equal> ids_;
-};
-
-// A FIFO per heuristic value: ties go by insertion order.
-class BucketQueue {
- public:
-  struct Entry {
-    std::uint32_t parent;
-    std::uint32_t action;
-  };
-  bool empty() const { return size_ == 0; }
-  void push(std::size_t key, Entry entry) {
-    if (key >= buckets_.size()) buckets_.resize(key + 1);
-    buckets_[key].push_back(entry);
-    min_ = std::min(min_, key);
-    ++size_;
-  }
-  Entry pop() {
-    while (buckets_[min_].empty()) ++min_;
-    const Entry entry = buckets_[min_].front();
-    buckets_[min_].pop_front();
-    --size_;
-    return entry;
-  }
-
- private:
-  std::vector<std::deque<Entry>> buckets_;
-  std::size_t min_ = 0;
-  std::size_t size_ = 0;
-};
 
 // The ground actions on the way to `goal_state`, first to last.
 std::vector<std::uint32_t> extract_actions(const StateRegistry& registry,
@@ -188,132 +94,12 @@ void apply(const GroundTask& task, std::uint32_t action, std::uint64_t* state) {
   for (const std::uint32_t atom : task.adds[action]) set_atom(state, atom);
 }
 
-// ---- h_FF ----
-
-FfHeuristic::FfHeuristic(const GroundTask& task)
-    : task_(task),
-      cost_(task.fact_count),
-      supporter_(task.fact_count),
-      fact_stamp_(task.fact_count, 0),
-      action_stamp_(task.action_count(), 0),
-      fact_mark_(task.fact_count, 0),
-      action_mark_(task.action_count(), 0),
-      unmet_(task.action_count()),
-      pre_sum_(task.action_count()),
-      goal_mark_(task.fact_count, 0) {
-  set_goals(task.goal_facts);
-}
-
-void FfHeuristic::set_goals(std::span<const std::uint32_t> goal_facts) {
-  goal_facts_.assign(goal_facts.begin(), goal_facts.end());
-  ++goal_stamp_;
-  for (const std::uint32_t f : goal_facts_) goal_mark_[f] = goal_stamp_;
-}
-
-void FfHeuristic::touch_action(std::uint32_t a) {
-  if (action_stamp_[a] == stamp_) return;
-  action_stamp_[a] = stamp_;
-  unmet_[a] = static_cast<std::uint32_t>(task_.pre_facts[a].size());
-  pre_sum_[a] = 0;
-}
-
-void FfHeuristic::reach(std::uint32_t fact, std::uint64_t cost, std::uint32_t action) {
-  if (cost >= this->cost(fact)) return;
-  fact_stamp_[fact] = stamp_;
-  cost_[fact] = cost;
-  supporter_[fact] = action;
-  heap_.emplace_back(cost, fact);
-  std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
-}
-
-void FfHeuristic::fire(std::uint32_t a, std::vector<std::uint32_t>& applicable) {
-  if (pre_sum_[a] == 0) applicable.push_back(a);
-  for (const std::uint32_t f : task_.add_facts[a]) reach(f, pre_sum_[a] + 1, a);
-}
-
-std::uint64_t FfHeuristic::evaluate(const std::uint64_t* state,
-                                    std::vector<std::uint32_t>& applicable,
-                                    std::vector<std::uint32_t>& preferred) {
-  applicable.clear();
-  preferred.clear();
-  if (++stamp_ == 0) {  // the stamps wrapped: start them afresh
-    std::fill(fact_stamp_.begin(), fact_stamp_.end(), 0);
-    std::fill(action_stamp_.begin(), action_stamp_.end(), 0);
-    stamp_ = 1;
-  }
-  heap_.clear();
-  for (std::uint32_t atom = 0; atom < task_.atom_count; ++atom)
-    if (holds(state, atom)) reach(atom, 0, kNone);
-  for (std::size_t i = 0; i < task_.negated.size(); ++i)
-    if (!holds(state, task_.negated[i]))
-      reach(static_cast<std::uint32_t>(task_.atom_count + i), 0, kNone);
-  for (const std::uint32_t a : task_.no_pre) {
-    touch_action(a);
-    fire(a, applicable);
-  }
-  std::size_t goals_left = goal_facts_.size();
-  // Goals that hold already are reached at cost 0 and popped like others.
-  while (goals_left > 0 && !heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-    const auto [c, f] = heap_.back();
-    heap_.pop_back();
-    if (c > cost_[f]) continue;
-    if (goal_mark_[f] == goal_stamp_ && --goals_left == 0) break;
-    for (const std::uint32_t a : task_.consumers[f]) {
-      touch_action(a);
-      pre_sum_[a] = std::min(pre_sum_[a] + c, kCap);
-      if (--unmet_[a] == 0) fire(a, applicable);
-    }
-  }
-  if (goals_left > 0) return kInfinite;
-  // The exploration stopped at the last goal: actions applicable in the
-  // state whose last precondition came later in the heap were not fired.
-  // Finish cost-0 facts so that every applicable action is listed.
-  while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-    const auto [c, f] = heap_.back();
-    heap_.pop_back();
-    if (c > 0) break;
-    if (c > cost_[f]) continue;
-    for (const std::uint32_t a : task_.consumers[f]) {
-      touch_action(a);
-      pre_sum_[a] = std::min(pre_sum_[a] + c, kCap);
-      if (--unmet_[a] == 0 && pre_sum_[a] == 0) applicable.push_back(a);
-    }
-  }
-  std::sort(applicable.begin(), applicable.end());
-  applicable.erase(std::unique(applicable.begin(), applicable.end()), applicable.end());
-  return relaxed_plan(preferred);
-}
-
-std::uint64_t FfHeuristic::relaxed_plan(std::vector<std::uint32_t>& preferred) {
-  ++plan_stamp_;
-  std::uint64_t length = 0;
-  stack_.clear();
-  for (const std::uint32_t f : goal_facts_)
-    if (cost(f) > 0) stack_.push_back(f);
-  while (!stack_.empty()) {
-    const std::uint32_t f = stack_.back();
-    stack_.pop_back();
-    if (fact_mark_[f] == plan_stamp_) continue;
-    fact_mark_[f] = plan_stamp_;
-    const std::uint32_t a = supporter_[f];
-    if (action_mark_[a] == plan_stamp_) continue;
-    action_mark_[a] = plan_stamp_;
-    ++length;
-    if (pre_sum_[a] == 0) preferred.push_back(a);
-    for (const std::uint32_t p : task_.pre_facts[a])
-      if (cost(p) > 0 && fact_mark_[p] != plan_stamp_) stack_.push_back(p);
-  }
-  std::sort(preferred.begin(), preferred.end());
-  return length;
-}
-
 // ---- search ----
 
 Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& start,
                  const Goals& goals, std::uint64_t weight, std::size_t max_expansions,
-                 std::uint32_t bound, const ForwardSearchLimits& limits) {
+                 std::uint32_t bound, const ForwardSearchLimits& limits,
+                 const LandmarkGraph* landmarks) {
   Pass result;
   heuristic.set_goals(goals.facts);
   const std::size_t words = state_words(task);
@@ -323,10 +109,21 @@ Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& st
     std::copy(start.begin(), start.end(), s);
     registry.insert_scratch(kNone, kNone, 0);
   }
-  BucketQueue queues[2];
-  int priority[2] = {0, 0};
+  std::optional<LandmarkCount> landmark_count;
+  if (landmarks != nullptr) {
+    landmark_count.emplace(task, *landmarks);
+    landmark_count->progress(0, kNone, registry.state(0));
+  }
+  // h_FF's queues, all successors and the preferred ones, then LM-count's;
+  // one expansion in kTypeTurn comes from the type-based queue.
+  const int heuristics = landmark_count ? 2 : 1;
+  BucketQueue queues[4];
+  int priority[4] = {0, 0, 0, 0};
+  TypeQueue type_queue;
   constexpr int kBoost = 1000;
-  std::uint64_t best = FfHeuristic::kInfinite;
+  constexpr std::size_t kTypeTurn = 4;
+  std::size_t turn = 0;
+  std::uint64_t best[2] = {FfHeuristic::kInfinite, FfHeuristic::kInfinite};
   std::vector<std::uint32_t> applicable_actions, preferred;
 
   // Evaluates state `id` and queues its successors unless it is a dead end.
@@ -334,15 +131,32 @@ Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& st
     const std::uint64_t h = heuristic.evaluate(registry.state(id), applicable_actions, preferred);
     if (h == FfHeuristic::kInfinite) return;
     ++result.expansions;
-    if (h < best) {
-      best = h;
-      priority[1] -= kBoost;
+    std::uint64_t values[2] = {h, 0};
+    if (landmark_count) {
+      values[1] = landmark_count->value(id);
+      const auto helpful = static_cast<std::ptrdiff_t>(preferred.size());
+      landmark_count->preferred(id, applicable_actions, preferred);
+      std::inplace_merge(preferred.begin(), preferred.begin() + helpful, preferred.end());
+      preferred.erase(std::unique(preferred.begin(), preferred.end()), preferred.end());
     }
+    bool progress = false;
+    for (int i = 0; i < heuristics; ++i)
+      if (values[i] < best[i]) {
+        best[i] = values[i];
+        progress = true;
+      }
+    if (progress)
+      for (int i = 0; i < heuristics; ++i) priority[2 * i + 1] -= kBoost;
     const std::uint32_t g = registry.depth(id);
     if (weight != 0 && g + 1 >= bound) return;
-    const auto key = static_cast<std::size_t>(weight == 0 ? h : g + 1 + weight * h);
-    for (const std::uint32_t a : preferred) queues[1].push(key, {id, a});
-    for (const std::uint32_t a : applicable_actions) queues[0].push(key, {id, a});
+    for (int i = 0; i < heuristics; ++i) {
+      const auto key =
+          static_cast<std::size_t>(weight == 0 ? values[i] : g + 1 + weight * values[i]);
+      for (const std::uint32_t a : preferred) queues[2 * i + 1].push(key, {id, a});
+      for (const std::uint32_t a : applicable_actions) queues[2 * i].push(key, {id, a});
+    }
+    const std::uint64_t type = (values[0] << 32) ^ values[1];
+    for (const std::uint32_t a : applicable_actions) type_queue.push(type, {id, a});
   };
   auto finish = [&](ForwardSearchResult::Outcome outcome, std::uint32_t goal_state) {
     result.outcome = outcome;
@@ -354,11 +168,16 @@ Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& st
   if (is_goal(goals, registry.state(0))) return finish(ForwardSearchResult::Outcome::kFound, 0);
   if (max_expansions == 0) return finish(ForwardSearchResult::Outcome::kLimit, 0);
   expand(0);
-  while (!queues[0].empty() || !queues[1].empty()) {
-    int q = queues[0].empty() ? 1 : 0;
-    if (!queues[1].empty() && priority[1] < priority[0]) q = 1;
-    ++priority[q];
-    const BucketQueue::Entry entry = queues[q].pop();
+  while (true) {
+    // The type-based queue on its turn, else the non-empty queue with the
+    // fewest turns (the first on ties).
+    int q = -1;
+    for (int i = 0; i < 2 * heuristics; ++i)
+      if (!queues[i].empty() && (q < 0 || priority[i] < priority[q])) q = i;
+    const bool typed = !type_queue.empty() && (q < 0 || ++turn % kTypeTurn == 0);
+    if (q < 0 && !typed) break;
+    if (!typed) ++priority[q];
+    const BucketQueue::Entry entry = typed ? type_queue.pop() : queues[q].pop();
 
     std::uint64_t* s = registry.scratch();
     const std::uint64_t* parent = registry.state(entry.parent);
@@ -370,6 +189,7 @@ Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& st
       if (weight == 0 || depth >= registry.depth(id)) continue;
       registry.reparent(id, entry.parent, entry.action, depth);
     }
+    if (landmark_count) landmark_count->progress(id, entry.parent, registry.state(id));
     if (is_goal(goals, registry.state(id))) return finish(ForwardSearchResult::Outcome::kFound, id);
     if (result.expansions >= max_expansions || limits.past_deadline(result.expansions))
       return finish(ForwardSearchResult::Outcome::kLimit, 0);
@@ -396,9 +216,85 @@ std::vector<std::uint32_t> eliminate_actions(const GroundTask& task, const State
   return actions;
 }
 
+std::vector<std::vector<std::uint32_t>> goal_agenda(const LandmarkGraph& graph) {
+  // A goal's level: the longest chain of reasonable orderings between
+  // goals that ends in it (the orderings are acyclic).
+  std::vector<std::uint32_t> level(graph.size(), 0);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& [first, then] : graph.reasonable)
+      if (graph.goal[first] != 0 && graph.goal[then] != 0 && level[then] < level[first] + 1) {
+        level[then] = level[first] + 1;
+        changed = true;
+      }
+  }
+  std::vector<std::vector<std::uint32_t>> agenda;
+  for (std::uint32_t l = 0; l < graph.size(); ++l) {
+    if (graph.goal[l] == 0) continue;
+    if (agenda.size() <= level[l]) agenda.resize(level[l] + 1);
+    agenda[level[l]].push_back(graph.facts[l]);
+  }
+  return agenda;
+}
+
+namespace {
+
+// The first plan by the goal agenda: from the start, a search to the
+// agenda's first entry, from where it ends a search to the first two, and
+// so on; the last search is to all goals. Each search counts the landmarks
+// of its own goals from its own start. kLimit or kExhausted when one of
+// them fails (the agenda does not say there is no plan).
+Pass plan_by_agenda(const GroundTask& task, FfHeuristic& heuristic, const State& start,
+                    const Goals& goals, const std::vector<std::vector<std::uint32_t>>& agenda,
+                    std::size_t max_expansions, const ForwardSearchLimits& limits) {
+  Pass result;
+  State state = start;
+  std::vector<std::uint32_t> positive, negative;
+  for (std::size_t k = 0; k < agenda.size(); ++k) {
+    Goals entry = goals;
+    if (k + 1 < agenda.size()) {
+      for (const std::uint32_t fact : agenda[k])
+        (fact < task.atom_count ? positive : negative)
+            .push_back(fact < task.atom_count ? fact : task.negated[fact - task.atom_count]);
+      entry = make_goals(task, positive, negative);
+    }
+    const LandmarkGraph landmarks = find_landmarks(task, state.data(), entry);
+    Pass pass = search_pass(task, heuristic, state, entry, 0,
+                            max_expansions - std::min(max_expansions, result.expansions), 0, limits,
+                            &landmarks);
+    result.expansions += pass.expansions;
+    result.outcome = pass.outcome;
+    if (pass.outcome != ForwardSearchResult::Outcome::kFound) return result;
+    for (const std::uint32_t a : pass.actions) {
+      apply(task, a, state.data());
+      result.actions.push_back(a);
+    }
+  }
+  return result;
+}
+
+}  // namespace
+
 Pass plan_with_improvements(const GroundTask& task, FfHeuristic& heuristic, const State& start,
                             const Goals& goals, const ForwardSearchLimits& limits) {
-  Pass first = search_pass(task, heuristic, start, goals, 0, limits.max_expansions, 0, limits);
+  const LandmarkGraph landmarks = find_landmarks(task, start.data(), goals);
+  const std::vector<std::vector<std::uint32_t>> agenda = goal_agenda(landmarks);
+  Pass first;
+  if (agenda.size() > 1) {
+    // Half the budget for the agenda; a search of the whole task after it
+    // when it fails.
+    first =
+        plan_by_agenda(task, heuristic, start, goals, agenda, limits.max_expansions / 2, limits);
+    if (first.outcome != ForwardSearchResult::Outcome::kFound) {
+      const std::size_t spent = first.expansions;
+      first = search_pass(task, heuristic, start, goals, 0, limits.max_expansions - spent, 0,
+                          limits, &landmarks);
+      first.expansions += spent;
+    }
+  } else {
+    first =
+        search_pass(task, heuristic, start, goals, 0, limits.max_expansions, 0, limits, &landmarks);
+  }
   if (first.outcome != ForwardSearchResult::Outcome::kFound) return first;
   Pass result;
   result.outcome = first.outcome;
@@ -409,10 +305,13 @@ Pass plan_with_improvements(const GroundTask& task, FfHeuristic& heuristic, cons
     improvement_left =
         std::min(improvement_left, static_cast<std::size_t>(*limits.improvement_ratio *
                                                             static_cast<double>(first.expansions)));
+  if (limits.improvement_work)
+    improvement_left = std::min<std::size_t>(
+        improvement_left, *limits.improvement_work / std::max<std::size_t>(1, task.action_count()));
   for (const std::uint64_t weight : {5, 3, 2, 1}) {
     if (improvement_left == 0 || result.actions.empty()) break;
     Pass pass = search_pass(task, heuristic, start, goals, weight, improvement_left,
-                            static_cast<std::uint32_t>(result.actions.size()), limits);
+                            static_cast<std::uint32_t>(result.actions.size()), limits, &landmarks);
     improvement_left -= std::min(improvement_left, pass.expansions);
     result.expansions += pass.expansions;
     if (pass.outcome != ForwardSearchResult::Outcome::kFound)

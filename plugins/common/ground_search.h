@@ -1,8 +1,9 @@
 #pragma once
 // The search engine behind forward_search.h and search_space.h: states as
 // bitsets over a ground task's atoms, the FF heuristic towards any set of
-// goal atoms, and lazy best-first search with helpful actions. Internal to
-// plugins/common.
+// goal atoms (ff_heuristic.h), the landmark count (landmark_count.h), and
+// lazy best-first search with helpful actions and preferred operators, in
+// the manner of LAMA (Richter & Westphal 2010). Internal to plugins/common.
 
 #include <cstddef>
 #include <cstdint>
@@ -10,10 +11,13 @@
 #include <span>
 #include <vector>
 
+#include "plugins/common/ff_heuristic.h"
 #include "plugins/common/forward_search.h"
 #include "plugins/common/ground_task.h"
 
 namespace ipem::plugins::common::ground {
+
+struct LandmarkGraph;  // landmarks.h
 
 // A state: one bit per atom of the ground task.
 using State = std::vector<std::uint64_t>;
@@ -51,54 +55,6 @@ bool applicable(const GroundTask& task, std::uint32_t action, const std::uint64_
 // what an action also adds).
 void apply(const GroundTask& task, std::uint32_t action, std::uint64_t* state);
 
-// h_FF: h_add over the facts, a Dijkstra exploration with a counter per
-// action, stopped once every goal fact is reached; then the relaxed plan of
-// the best supporters. The actions applicable in the state come out of the
-// same exploration: those whose preconditions all cost 0. Per-action and
-// per-fact working memory is reset lazily (stamps), so one evaluation costs
-// what it explores, not the size of the task.
-class FfHeuristic {
- public:
-  static constexpr std::uint64_t kInfinite = std::numeric_limits<std::uint64_t>::max();
-
-  explicit FfHeuristic(const GroundTask& task);
-
-  // The goal facts the next evaluations aim at.
-  void set_goals(std::span<const std::uint32_t> goal_facts);
-
-  // The relaxed plan length (kInfinite for a dead end); fills the
-  // applicable actions (ascending) and the preferred ones among them.
-  std::uint64_t evaluate(const std::uint64_t* state, std::vector<std::uint32_t>& applicable,
-                         std::vector<std::uint32_t>& preferred);
-
- private:
-  static constexpr std::uint64_t kCap = std::uint64_t{1} << 48;
-
-  std::uint64_t cost(std::uint32_t fact) const {
-    return fact_stamp_[fact] == stamp_ ? cost_[fact] : kInfinite;
-  }
-  void touch_action(std::uint32_t a);
-  void reach(std::uint32_t fact, std::uint64_t cost, std::uint32_t action);
-  void fire(std::uint32_t a, std::vector<std::uint32_t>& applicable);
-  std::uint64_t relaxed_plan(std::vector<std::uint32_t>& preferred);
-
-  using Entry = std::pair<std::uint64_t, std::uint32_t>;
-  const GroundTask& task_;
-  std::vector<std::uint64_t> cost_;
-  std::vector<std::uint32_t> supporter_;
-  std::vector<std::uint32_t> fact_stamp_, action_stamp_;  // exploration stamps
-  std::vector<std::uint32_t> fact_mark_, action_mark_;    // relaxed-plan stamps
-  std::uint32_t stamp_ = 0;
-  std::uint32_t plan_stamp_ = 0;
-  std::vector<std::uint32_t> unmet_;
-  std::vector<std::uint64_t> pre_sum_;
-  std::vector<std::uint32_t> goal_facts_;
-  std::vector<std::uint32_t> goal_mark_;  // == goal_stamp_: a goal fact
-  std::uint32_t goal_stamp_ = 0;
-  std::vector<Entry> heap_;  // a min-heap of (cost, fact), stale entries skipped
-  std::vector<std::uint32_t> stack_;
-};
-
 struct Pass {
   ForwardSearchResult::Outcome outcome = ForwardSearchResult::Outcome::kLimit;
   std::vector<std::uint32_t> actions;  // when found
@@ -109,12 +65,20 @@ struct Pass {
 // under their parent's value and evaluated when dequeued. weight 0: greedy,
 // the value is h; otherwise the value is g + weight * h, states reached
 // again on a shorter path are reopened, and paths of `bound` steps or more
-// are cut. Two queues, all successors and the preferred ones, alternate by
-// priority; the preferred one gets 1000 turns whenever the best h improves
-// (LAMA's boosting). `heuristic` must be over `task`; its goals are set here.
+// are cut. Per heuristic two queues, all successors and the preferred ones
+// (h_FF's helpful actions and, with `landmarks`, the actions reaching an
+// interesting landmark), all alternating by priority; the preferred ones
+// get 1000 turns whenever a heuristic's best value improves (LAMA's
+// boosting). Without `landmarks` h_FF alone; with them LM-count too, over
+// that graph (found from `start` towards `goals`). Besides, one expansion
+// in four comes from a type-based queue (search_queues.h: successors by
+// their parent's values, drawn at random with a fixed seed), which gets
+// the search off the plateaus where both heuristics are flat. `heuristic`
+// must be over `task`; its goals are set here.
 Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& start,
                  const Goals& goals, std::uint64_t weight, std::size_t max_expansions,
-                 std::uint32_t bound, const ForwardSearchLimits& limits);
+                 std::uint32_t bound, const ForwardSearchLimits& limits,
+                 const LandmarkGraph* landmarks = nullptr);
 
 // Greedy action elimination (Fink & Yang 1992; Nakhost & Mueller 2010):
 // leave out one action and every later one that is then no longer
@@ -123,12 +87,25 @@ std::vector<std::uint32_t> eliminate_actions(const GroundTask& task, const State
                                              const Goals& goals,
                                              std::vector<std::uint32_t> actions);
 
-// A first plan greedily, then shorter ones by weighted passes with falling
-// weights (LAMA's restarts) within the improvement budget, each shortened by
-// action elimination. `improvement_cap`, when set, bounds the improvement
-// budget to that many times the first pass's expansions, so that a large
-// task whose first plan came cheap is not held up by passes that cost
-// more than the plan did.
+// The goal agenda (Koehler & Hoffmann 2000, with the reasonable orderings
+// of the landmark graph between goals): the goal facts by level, a goal's
+// level the longest chain of such orderings ending in it. One entry when
+// no goal is ordered before another.
+std::vector<std::vector<std::uint32_t>> goal_agenda(const LandmarkGraph& graph);
+
+// A first plan, then shorter ones by weighted passes with falling weights
+// (LAMA's restarts) within the improvement budget, each shortened by
+// action elimination; all with LM-count over the landmarks from `start`.
+// The first plan follows the goal agenda when it has more than one entry:
+// a greedy search from `start` to its first entry, from there to its first
+// two, and so on, each with the landmarks of its own goals; the searches
+// are small where a task's goals must be reached in an order (stacking a
+// tower from the bottom), and a task with many ground actions is then
+// planned in a few thousand states. When one of them fails within half of
+// `max_expansions`, one greedy search of the whole task follows. The
+// improvement budget is `improvement_expansions`, at most
+// `improvement_ratio` times what the first plan took and at most
+// `improvement_work` over the number of ground actions, when those are set.
 Pass plan_with_improvements(const GroundTask& task, FfHeuristic& heuristic, const State& start,
                             const Goals& goals, const ForwardSearchLimits& limits);
 

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <optional>
+#include <unordered_map>
 
 #include "plugins/common/grounding.h"
+#include "plugins/common/invariants.h"
 #include "plugins/common/method_preconditions.h"
 
 namespace ipem::plugins::common::ground {
@@ -17,6 +19,17 @@ void sort_unique(std::vector<std::uint32_t>& ids) {
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
 }
 
+struct KeyHash {
+  std::size_t operator()(const std::vector<std::uint32_t>& key) const noexcept {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (const std::uint32_t v : key) {
+      h ^= v;
+      h *= 0x100000001b3ULL;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 32));
+  }
+};
+
 bool equalities_hold(const bb::ActionSchema& action, std::span<const bb::ObjectId> binding) {
   for (const bb::Equality& e : action.precondition.equalities) {
     const bb::ObjectId lhs = e.lhs.is_constant() ? e.lhs.index : binding[e.lhs.index];
@@ -24,6 +37,30 @@ bool equalities_hold(const bb::ActionSchema& action, std::span<const bb::ObjectI
     if ((lhs == rhs) != e.equal) return false;
   }
   return true;
+}
+
+// Every atom's mutex groups: one group per invariant and objects of its
+// parameters.
+void ground_mutex_groups(const bb::Domain& domain, const GroundAtomIndex& atoms,
+                         std::size_t atom_count, GroundTask& out) {
+  std::vector<std::vector<std::uint32_t>> groups(atom_count);
+  std::unordered_map<std::vector<std::uint32_t>, std::uint32_t, KeyHash> ids;
+  std::vector<std::uint32_t> key;
+  const std::vector<Invariant> invariants = find_invariants(domain);
+  for (std::uint32_t i = 0; i < invariants.size(); ++i)
+    for (const InvariantPart& part : invariants[i].parts)
+      for (const AtomId atom : atoms.of_predicate(part.predicate)) {
+        key.assign(1, i);
+        for (const std::uint32_t position : part.order)
+          key.push_back(atoms.atom(atom).args[position]);
+        const auto [it, inserted] = ids.emplace(key, static_cast<std::uint32_t>(ids.size()));
+        groups[atom].push_back(it->second);
+      }
+  for (std::vector<std::uint32_t>& list : groups) {
+    sort_unique(list);
+    out.groups_of_atom.add(list);
+  }
+  out.mutex_group_count = ids.size();
 }
 
 }  // namespace
@@ -103,7 +140,7 @@ bool ground_task(const bb::PlanningTask& task, std::span<const bb::GroundAtom> s
     out.negation[atom] = static_cast<std::uint32_t>(out.fact_count++);
     out.negated.push_back(atom);
   }
-  std::vector<std::vector<std::uint32_t>> consumers(out.fact_count);
+  std::vector<std::vector<std::uint32_t>> consumers(out.fact_count), achievers(out.fact_count);
   std::vector<std::uint32_t> facts;
   for (std::uint32_t a = 0; a < out.action_count(); ++a) {
     facts.assign(out.positive[a].begin(), out.positive[a].end());
@@ -115,10 +152,13 @@ bool ground_task(const bb::PlanningTask& task, std::span<const bb::GroundAtom> s
     for (std::uint32_t atom : out.deletes[a])
       if (out.negation[atom] != kNone) facts.push_back(out.negation[atom]);
     out.add_facts.add(facts);
+    for (std::uint32_t f : facts) achievers[f].push_back(a);
   }
   for (const std::vector<std::uint32_t>& list : consumers) out.consumers.add(list);
+  for (const std::vector<std::uint32_t>& list : achievers) out.achievers.add(list);
   out.goal_facts = out.positive_goals;
   for (std::uint32_t atom : out.negative_goals) out.goal_facts.push_back(out.negation[atom]);
+  ground_mutex_groups(domain, atoms, out.atom_count, out);
   out.atoms = std::make_shared<const GroundAtomIndex>(std::move(exploration.atoms));
   return true;
 }

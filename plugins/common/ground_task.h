@@ -53,7 +53,14 @@ struct GroundTask {
   FlatLists bindings, positive, negative, adds, deletes;  // atoms
   FlatLists pre_facts, add_facts;                         // facts
   FlatLists consumers;                // per fact: the actions with it among pre_facts
+  FlatLists achievers;                // per fact: the actions with it among add_facts
   std::vector<std::uint32_t> no_pre;  // actions without pre_facts
+
+  // Mutex groups (invariants.h) of the atoms: per atom, the ids of the
+  // groups it is in, ascending; a group's atoms exclude each other in
+  // every state reached from one where at most one holds.
+  FlatLists groups_of_atom;
+  std::size_t mutex_group_count = 0;
 
   std::vector<std::uint32_t> positive_goals, negative_goals;  // atoms
   std::vector<std::uint32_t> goal_facts;                      // distinct
