@@ -4,6 +4,7 @@ ipem_add_test(plugins_tests
     closed_world_test.cc
     reachability_test.cc
     heuristics_test.cc
+    landmarks_test.cc
     forward_search_test.cc
     htn_search_test.cc
     plan_guide_test.cc
