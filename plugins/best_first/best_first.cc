@@ -67,7 +67,8 @@ class BestFirst final : public ks::Strategy {
         use_guide_(options.get_string("guide") == "state-space"),
         guide_limits_{static_cast<std::size_t>(options.get_int("guide-expansions")),
                       static_cast<std::size_t>(options.get_int("guide-improvement-expansions")),
-                      std::nullopt, std::nullopt} {}
+                      std::nullopt, std::nullopt,
+                      static_cast<std::uint64_t>(options.get_int("guide-improvement-work"))} {}
 
   void begin_run(std::optional<std::chrono::steady_clock::time_point> deadline) const override {
     guide_limits_.deadline = deadline;
@@ -332,7 +333,12 @@ ks::StrategyInfo best_first_info() {
        ks::int_option("guide-improvement-expansions", 20000,
                       "States the guide's search may expand, after its first plan, looking for "
                       "shorter ones (0: the first plan, shortened by action elimination).",
-                      0, 100000000)}};
+                      0, 100000000),
+       ks::int_option("guide-improvement-work", 20000000,
+                      "At most this many states times ground actions for those passes: a task "
+                      "with more ground actions than this over guide-improvement-expansions "
+                      "gets fewer states, since each costs more to evaluate.",
+                      0, 4000000000)}};
 }
 
 ks::StrategyFactory best_first_factory() {
