@@ -22,7 +22,7 @@
 // the state is false.
 //
 // Plan quality: the first plan comes from greedy search; weighted passes
-// (g + w * h for w = 5, 3, 2, 1 and both heuristics, lazy, reopening
+// (g + w * h_FF for w = 5, 3, 2, 1, lazy, reopening
 // states reached on a shorter path, cut at the best length so far) then
 // look for shorter ones within their own budget, as LAMA's restarts do,
 // and every plan found is shortened by greedy action elimination (leave

@@ -115,7 +115,8 @@ Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& st
     landmark_count->progress(0, kNone, registry.state(0));
   }
   // h_FF's queues, all successors and the preferred ones, then LM-count's;
-  // one expansion in kTypeTurn comes from the type-based queue.
+  // in a greedy pass one expansion in kTypeTurn comes from the type-based
+  // queue.
   const int heuristics = landmark_count ? 2 : 1;
   BucketQueue queues[4];
   int priority[4] = {0, 0, 0, 0};
@@ -155,6 +156,7 @@ Pass search_pass(const GroundTask& task, FfHeuristic& heuristic, const State& st
       for (const std::uint32_t a : preferred) queues[2 * i + 1].push(key, {id, a});
       for (const std::uint32_t a : applicable_actions) queues[2 * i].push(key, {id, a});
     }
+    if (weight != 0) return;
     const std::uint64_t type = (values[0] << 32) ^ values[1];
     for (const std::uint32_t a : applicable_actions) type_queue.push(type, {id, a});
   };
@@ -311,7 +313,7 @@ Pass plan_with_improvements(const GroundTask& task, FfHeuristic& heuristic, cons
   for (const std::uint64_t weight : {5, 3, 2, 1}) {
     if (improvement_left == 0 || result.actions.empty()) break;
     Pass pass = search_pass(task, heuristic, start, goals, weight, improvement_left,
-                            static_cast<std::uint32_t>(result.actions.size()), limits, &landmarks);
+                            static_cast<std::uint32_t>(result.actions.size()), limits);
     improvement_left -= std::min(improvement_left, pass.expansions);
     result.expansions += pass.expansions;
     if (pass.outcome != ForwardSearchResult::Outcome::kFound)

@@ -70,8 +70,8 @@ struct Pass {
 // interesting landmark), all alternating by priority; the preferred ones
 // get 1000 turns whenever a heuristic's best value improves (LAMA's
 // boosting). Without `landmarks` h_FF alone; with them LM-count too, over
-// that graph (found from `start` towards `goals`). Besides, one expansion
-// in four comes from a type-based queue (search_queues.h: successors by
+// that graph (found from `start` towards `goals`). Besides, in a greedy
+// pass one expansion in four comes from a type-based queue (search_queues.h: successors by
 // their parent's values, drawn at random with a fixed seed), which gets
 // the search off the plateaus where both heuristics are flat. `heuristic`
 // must be over `task`; its goals are set here.
@@ -93,19 +93,21 @@ std::vector<std::uint32_t> eliminate_actions(const GroundTask& task, const State
 // no goal is ordered before another.
 std::vector<std::vector<std::uint32_t>> goal_agenda(const LandmarkGraph& graph);
 
-// A first plan, then shorter ones by weighted passes with falling weights
-// (LAMA's restarts) within the improvement budget, each shortened by
-// action elimination; all with LM-count over the landmarks from `start`.
-// The first plan follows the goal agenda when it has more than one entry:
-// a greedy search from `start` to its first entry, from there to its first
-// two, and so on, each with the landmarks of its own goals; the searches
-// are small where a task's goals must be reached in an order (stacking a
-// tower from the bottom), and a task with many ground actions is then
-// planned in a few thousand states. When one of them fails within half of
-// `max_expansions`, one greedy search of the whole task follows. The
-// improvement budget is `improvement_expansions`, at most
-// `improvement_ratio` times what the first plan took and at most
-// `improvement_work` over the number of ground actions, when those are set.
+// A first plan (with LM-count over the landmarks from `start`), then shorter
+// ones by weighted passes with falling weights (LAMA's restarts, on h_FF
+// alone: on small tasks they spend their whole budget, and LM-count made
+// each of their states half again as dear for the same plans) within the
+// improvement budget, each shortened by action elimination. The first plan
+// follows the goal agenda when it has more than one entry: a greedy search
+// from `start` to its first entry, from there to its first two, and so on,
+// each with the landmarks of its own goals; the searches are small where a
+// task's goals must be reached in an order (stacking a tower from the
+// bottom), and a task with many ground actions is then planned in a few
+// thousand states. When one of them fails within half of `max_expansions`,
+// one greedy search of the whole task follows. The improvement budget is
+// `improvement_expansions`, at most `improvement_ratio` times what the first
+// plan took and at most `improvement_work` over the number of ground
+// actions, when those are set.
 Pass plan_with_improvements(const GroundTask& task, FfHeuristic& heuristic, const State& start,
                             const Goals& goals, const ForwardSearchLimits& limits);
 
