@@ -95,10 +95,14 @@ class Builder {
   // adding it whose preconditions are reachable without it.
   std::vector<std::uint32_t> shared_preconditions(std::uint32_t fact) {
     explore_without(fact);
+    auto possible_first = [&](std::uint32_t a) {
+      const std::span<const std::uint32_t> pre = task_.pre_facts[a];
+      return std::all_of(pre.begin(), pre.end(), [&](std::uint32_t p) { return reached_[p] != 0; });
+    };
     std::uint32_t first = 0;
     ++stamp_;
     for (const std::uint32_t a : task_.achievers[fact]) {
-      if (unmet_[a] != 0) continue;
+      if (!possible_first(a)) continue;
       ++first;
       for (const std::uint32_t p : task_.pre_facts[a]) {
         if (count_stamp_.size() < task_.fact_count) count_stamp_.assign(task_.fact_count, 0);
@@ -112,7 +116,7 @@ class Builder {
     std::vector<std::uint32_t> shared;
     if (first == 0) return shared;  // unreachable: the search finds the dead end
     for (const std::uint32_t a : task_.achievers[fact]) {
-      if (unmet_[a] != 0) continue;
+      if (!possible_first(a)) continue;
       for (const std::uint32_t p : task_.pre_facts[a])
         if (count_[p] == first && p != fact) shared.push_back(p);
       break;
@@ -122,28 +126,36 @@ class Builder {
   }
 
   // Marks in reached_ the facts reachable from the start, relaxed, by
-  // actions that do not add `fact`; unmet_[a] is 0 for every action whose
-  // preconditions are all reached.
+  // actions that do not add `fact`, or at least the preconditions of its
+  // achievers among them: the exploration stops once those are reached.
   void explore_without(std::uint32_t fact) {
     std::fill(reached_.begin(), reached_.end(), 0);
     for (std::uint32_t a = 0; a < task_.action_count(); ++a)
       unmet_[a] = static_cast<std::uint32_t>(task_.pre_facts[a].size());
+    if (needed_.size() < task_.fact_count) needed_.assign(task_.fact_count, 0);
+    ++need_stamp_;
+    std::size_t left = 0;
+    for (const std::uint32_t a : task_.achievers[fact])
+      for (const std::uint32_t p : task_.pre_facts[a])
+        if (needed_[p] != need_stamp_) {
+          needed_[p] = need_stamp_;
+          ++left;
+        }
     queue_.clear();
+    auto reach = [&](std::uint32_t f) {
+      if (reached_[f] != 0) return;
+      reached_[f] = 1;
+      queue_.push_back(f);
+      if (needed_[f] == need_stamp_) --left;
+    };
     auto fire = [&](std::uint32_t a) {
       const std::span<const std::uint32_t> adds = task_.add_facts[a];
       if (std::find(adds.begin(), adds.end(), fact) != adds.end()) return;
-      for (const std::uint32_t f : adds)
-        if (reached_[f] == 0) {
-          reached_[f] = 1;
-          queue_.push_back(f);
-        }
+      for (const std::uint32_t f : adds) reach(f);
     };
-    for (const std::uint32_t f : start_facts_) {
-      reached_[f] = 1;
-      queue_.push_back(f);
-    }
+    for (const std::uint32_t f : start_facts_) reach(f);
     for (const std::uint32_t a : task_.no_pre) fire(a);
-    for (std::size_t next = 0; next < queue_.size(); ++next)
+    for (std::size_t next = 0; next < queue_.size() && left > 0; ++next)
       for (const std::uint32_t a : task_.consumers[queue_[next]])
         if (--unmet_[a] == 0) fire(a);
   }
@@ -317,6 +329,8 @@ class Builder {
   std::vector<std::uint32_t> queue_;
   std::vector<std::uint32_t> count_, count_stamp_;
   std::uint32_t stamp_ = 0;
+  std::vector<std::uint32_t> needed_;  // == need_stamp_: a precondition of an achiever
+  std::uint32_t need_stamp_ = 0;
   std::vector<LandmarkGraph::Ordering> parents_;  // gn orderings by their second landmark
   std::vector<LandmarkGraph::Ordering> gn_;       // gn orderings ascending
   std::vector<std::vector<std::uint32_t>> shared_effects_;

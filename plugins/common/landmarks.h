@@ -24,7 +24,8 @@
 // hold in the start state.
 //
 // Cost: one relaxed exploration per landmark false in the start state,
-// each linear in the ground task's size.
+// each linear in the ground task's size at worst; it stops once the
+// preconditions of the landmark's achievers are reached.
 
 #include <cstddef>
 #include <cstdint>
