@@ -207,6 +207,13 @@ TEST(LandmarkCount, PrefersActionsReachingTheNextLandmarks) {
   EXPECT_EQ(preferred, expected);
 }
 
+TEST(Landmarks, TheGoalAgendaStacksFromTheBottom) {
+  const Sussman s;
+  const ground::LandmarkGraph graph = ground::find_landmarks(s.ground, s.start.data(), s.goals);
+  EXPECT_EQ(ground::goal_agenda(graph), (std::vector<std::vector<std::uint32_t>>{
+                                            {s.id("on", {"b", "c"})}, {s.id("on", {"a", "b"})}}));
+}
+
 TEST(Landmarks, NoneButTheGoalsWhenTheyHold) {
   const Sussman s;
   const ground::Goals holding =
