@@ -253,6 +253,7 @@ class BestFirst final : public ks::Strategy {
     limits.max_expansions = static_cast<std::size_t>(options.get_int("guide-expansions"));
     limits.improvement_expansions =
         static_cast<std::size_t>(options.get_int("guide-improvement-expansions"));
+    limits.improvement_work = static_cast<std::uint64_t>(options.get_int("guide-improvement-work"));
     return limits;
   }
   static AdaptationLimits adaptation_limits(const ks::OptionValues& options) {
@@ -384,7 +385,12 @@ ks::StrategyInfo best_first_info() {
        ks::int_option("guide-improvement-expansions", 20000,
                       "States the guide's search may expand, after its first plan, looking for "
                       "shorter ones (0: the first plan, shortened by action elimination).",
-                      0, 100000000)}};
+                      0, 100000000),
+       ks::int_option("guide-improvement-work", 20000000,
+                      "At most this many states times ground actions for those passes: a task "
+                      "with more ground actions than this over guide-improvement-expansions "
+                      "gets fewer states, since each costs more to evaluate.",
+                      0, 4000000000)}};
 }
 
 ks::StrategyFactory best_first_factory() {
