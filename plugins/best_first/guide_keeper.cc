@@ -1,7 +1,5 @@
 #include "plugins/best_first/guide_keeper.h"
 
-#include <cstdio>
-#include <cstdlib>
 #include <utility>
 #include <vector>
 
@@ -16,20 +14,6 @@ std::vector<bb::GroundAtom> cwd_atoms(const bb::Plan& plan) {
   for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
     if (plan.cwd_fact_alive(fact)) atoms.push_back(plan.cwd_fact(fact));
   return atoms;
-}
-
-std::string_view repair_name(AdaptedSequence::Repair repair) {
-  switch (repair) {
-    case AdaptedSequence::Repair::kNone:
-      return "unchanged";
-    case AdaptedSequence::Repair::kDropped:
-      return "steps the world made unnecessary dropped";
-    case AdaptedSequence::Repair::kBridged:
-      return "bridged";
-    case AdaptedSequence::Repair::kReplanned:
-      return "replanned";
-  }
-  return "?";
 }
 
 }  // namespace
@@ -101,10 +85,6 @@ std::optional<PlanGuide> GuideKeeper::adapt(const bb::Plan& plan) {
   ++statistics_.adapted;
   statistics_.bridged += adapted->repair == AdaptedSequence::Repair::kBridged;
   statistics_.replanned += adapted->repair == AdaptedSequence::Repair::kReplanned;
-  if (std::getenv("IPEM_DEBUG_ADAPT"))
-    std::fprintf(stderr, "guide adapted: %s (%zu steps, bridge %zu, %zu dropped)\n",
-                 std::string(repair_name(adapted->repair)).c_str(), adapted->steps.size(),
-                 adapted->bridge_length, adapted->dropped.size());
   return PlanGuide(plan, std::move(*adapted));
 }
 

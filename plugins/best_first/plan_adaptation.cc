@@ -1,6 +1,7 @@
 #include "plugins/best_first/plan_adaptation.h"
 
 #include <algorithm>
+#include <span>
 #include <utility>
 
 #include "plugins/best_first/plan_replay.h"
@@ -80,7 +81,9 @@ class Replay {
       }
     const auto add = [&](std::size_t begin, std::size_t end) {
       if (!need_.valid[end]) return;
-      const std::uint64_t h = space.estimate(state_before(begin), need_.goals(task_, end));
+      const gs::Goals goals = need_.goals(task_, end);
+      if (!reachable_together(goals.positive, state_before(begin))) return;
+      const std::uint64_t h = space.estimate(state_before(begin), goals);
       if (h != gs::FfHeuristic::kInfinite)
         out.push_back({begin, end, static_cast<std::size_t>(h),
                        cost(begin, end, static_cast<std::size_t>(h))});
@@ -142,6 +145,26 @@ class Replay {
   }
 
  private:
+  // Whether `atoms` may hold together in a state reached from `state`: no
+  // two of them in one mutex group, as long as `state` itself keeps every
+  // group (a world some event left odd, with two atoms of a group at once,
+  // is not held to the invariants). The weakest precondition of a suffix
+  // can ask for what no state holds, and a bridge search after it would
+  // only run out of its budget.
+  bool reachable_together(std::span<const std::uint32_t> atoms, const gs::State& state) const {
+    if (task_.mutex_group_count == 0) return true;
+    counts_.assign(task_.mutex_group_count, 0);
+    for (std::uint32_t atom = 0; atom < task_.atom_count; ++atom)
+      if (gs::holds(state.data(), atom))
+        for (const std::uint32_t group : task_.groups_of_atom[atom])
+          if (++counts_[group] > 1) return true;
+    counts_.assign(task_.mutex_group_count, 0);
+    for (const std::uint32_t atom : atoms)
+      for (const std::uint32_t group : task_.groups_of_atom[atom])
+        if (++counts_[group] > 1) return false;
+    return true;
+  }
+
   const gs::State& state_before(std::size_t at) const {
     return before_[at - g_.remaining.executing];
   }
@@ -187,6 +210,7 @@ class Replay {
   gs::State expected_;                    // after the executing steps
   std::size_t failure_ = 0;               // the first step that no longer applies, or n_
   bool complete_ = false;
+  mutable std::vector<std::uint32_t> counts_;  // reachable_together's, per mutex group
 };
 
 }  // namespace
