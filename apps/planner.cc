@@ -11,6 +11,7 @@
 #include "blackboard/solution/validator.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/method_preconditions.h"
+#include "plugins/common/threats.h"
 
 namespace ipem::apps {
 
@@ -70,12 +71,54 @@ std::vector<std::uint32_t> chosen_sources(const ks::Registry& registry, const Pl
   return chosen;
 }
 
+using SourceSettings = std::map<std::string, std::map<std::string, std::string>>;
+
+// The values `given` (settings "source.option=value") assigns to the
+// settings of plugins::common::kConflictReadingSettings, as "setting=value".
+std::vector<std::string> conflict_readings(const std::vector<std::string>& given) {
+  std::vector<std::string> out;
+  for (const std::string& setting : given)
+    for (std::string_view coupled : plugins::common::kConflictReadingSettings)
+      if (setting.starts_with(coupled) && setting.size() > coupled.size() &&
+          setting[coupled.size()] == '=')
+        out.push_back(setting);
+  return out;
+}
+
+// execute must read conflicts as linearize does (plugins/common/threats.h):
+// the user's --ks-option for one of the coupled settings sets them all,
+// else the strategy's does; two different values from the same side are
+// refused, naming both.
+void agree_on_conflict_reading(SourceSettings& settings,
+                               const std::vector<std::string>& required_settings,
+                               const std::vector<std::string>& user_settings) {
+  const std::vector<std::string> from_user = conflict_readings(user_settings);
+  const std::vector<std::string> chosen =
+      from_user.empty() ? conflict_readings(required_settings) : from_user;
+  if (chosen.empty()) return;
+  const auto value_of = [](const std::string& setting) {
+    return setting.substr(setting.find('=') + 1);
+  };
+  for (const std::string& setting : chosen)
+    if (value_of(setting) != value_of(chosen.front()))
+      throw SetupError((from_user.empty() ? "the strategy's settings '" : "--ks-option '") +
+                       chosen.front() + "' and '" + setting +
+                       "' disagree: execute must read conflicts as linearize does (it refuses "
+                       "to start a step involved in a conflict linearize reports); give them "
+                       "one value, or set only one of them and the other follows");
+  for (std::string_view coupled : plugins::common::kConflictReadingSettings) {
+    const SourceSetting s = split_source_setting(std::string(coupled) + "=");
+    settings[s.source][option_name(s.option)] =
+        option_name(s.option) + "=" + value_of(chosen.front());
+  }
+}
+
 std::vector<ks::GuardedKnowledgeSource> configure_sources(
     const ks::Registry& registry, const PlannerConfig& config,
     const std::vector<std::string>& required_settings, Purpose purpose) {
   // Per source, option name -> "name=value"; the user's settings replace the
   // strategy's (OptionValues refuses an option given twice).
-  std::map<std::string, std::map<std::string, std::string>> settings;
+  SourceSettings settings;
   for (const std::string& setting : required_settings) {
     SourceSetting s = split_source_setting(setting);
     settings[s.source][option_name(s.option)] = s.option;
@@ -88,6 +131,8 @@ std::vector<ks::GuardedKnowledgeSource> configure_sources(
     settings[s.source][option_name(s.option)] = s.option;
   }
 
+  agree_on_conflict_reading(settings, required_settings, config.source_settings);
+
   std::vector<ks::GuardedKnowledgeSource> sources;
   for (std::uint32_t index : chosen_sources(registry, config, purpose)) {
     const ks::KnowledgeSourceEntry& entry = registry.knowledge_sources()[index];
@@ -99,9 +144,12 @@ std::vector<ks::GuardedKnowledgeSource> configure_sources(
     } catch (const std::exception& e) {
       throw SetupError(e.what());
     }
-    if (auto logger = spdlog::get("ipem"))
+    if (auto logger = spdlog::get("ipem")) {
+      std::string options;
+      for (const std::string& option : own) options += (options.empty() ? "" : ", ") + option;
       logger->debug("knowledge source {} with {}", entry.info.name,
-                    own.empty() ? std::string("its defaults") : own.front());
+                    options.empty() ? std::string("its defaults") : options);
+    }
   }
   return sources;
 }

@@ -198,6 +198,17 @@ ExecutionResult Executive::run() {
         break;
       case RunStatus::kWaiting:
         repair_deadline_.reset();
+        if (running_.empty() && !holds_taken_) {
+          // Only an execution can answer an Ivar (its sensing), and none is
+          // running: no hold here is waiting for the world. They are the
+          // strategy's postponements (a conflict that only possibly
+          // clobbers, which execute also refuses to start a step in), so
+          // the search works on them, as planning does, until the world or
+          // a commitment changes the plan again.
+          holds_taken_ = true;
+          scheduler_->set_wait_when_only_held(false);
+          break;
+        }
         emit(TraceEvent::Kind::kWaiting, scheduler_->status_message());
         if (!wait_for_world())
           return finish(ExecutionOutcome::kUnreachable,
@@ -238,6 +249,7 @@ void Executive::restart() {
   // The old scheduler refers to the old plan: it goes first. The running
   // executions' steps were the old plan's; the new one has none of them.
   scheduler_.reset();
+  holds_taken_ = false;  // the new scheduler waits again (options_.scheduler)
   for (auto& [id, running] : running_) running.step = bb::kNoStep;
   plan_ = std::make_unique<bb::Plan>(*task_);
   resync();
@@ -376,7 +388,16 @@ void Executive::take_in(const std::vector<sim::Observation>& observations) {
     }
     it = next;
   }
-  if (plan_->mark() != mark) scheduler_->rebase(mark);
+  if (plan_->mark() != mark) {
+    scheduler_->rebase(mark);
+    wait_for_holds_again();
+  }
+}
+
+void Executive::wait_for_holds_again() {
+  if (!holds_taken_) return;
+  holds_taken_ = false;
+  scheduler_->set_wait_when_only_held(true);
 }
 
 void Executive::advance_to(sim::Time until) {
@@ -424,6 +445,7 @@ void Executive::handle_commitment() {
   const DecisionRecord record = pending.record;
   const std::size_t mark = plan_->mark();
   const RunStatus status = scheduler_->commit();
+  wait_for_holds_again();
   if (status != RunStatus::kRunning) return;  // the loop reads it from the next step()
   ++result_.commitments;
   TraceEvent event;

@@ -17,6 +17,12 @@
 // Steps of synthetic actions (names starting with "__", e.g. a method's
 // preconditions) are bookkeeping: they time out at once, no effector runs.
 //
+// Held tasks (Strategy::ready says no) make the executive wait for the
+// world only while something runs: only an execution can answer an Ivar.
+// With nothing running, the search works on them as planning does (a
+// strategy may hold what it merely postpones, such as a conflict that only
+// possibly codesignates) until a commitment or the world changes the plan.
+//
 // When the search below a commitment is exhausted, one of the paper's two
 // policies (3.4.1) applies: carry on backtracking past the commitment to
 // earlier choice points (depth-first strategies only; what the world did
@@ -178,6 +184,9 @@ class Executive {
   // Advances to the next thing due; false when nothing ever will be.
   bool wait_for_world();
   void handle_commitment();
+  // After a commitment or a world change: only held tasks make the
+  // scheduler wait again (holds_taken_ undone).
+  void wait_for_holds_again();
   void start_executions(std::size_t since_mark);
   bool goals_achieved() const;
   // The CWD made equal to what the executive believes the world to be, and
@@ -212,6 +221,9 @@ class Executive {
   // While a repair is under way: the cycle by which it must reach a
   // commitment (ExecutiveOptions::repair_cycles).
   std::optional<std::uint64_t> repair_deadline_;
+  // The scheduler was told to work on held tasks: it waited while nothing
+  // was running, so nothing could release them.
+  bool holds_taken_ = false;
 };
 
 }  // namespace ipem::scheduler

@@ -181,6 +181,10 @@ class Scheduler {
   // True once depth-first backtracking undid a commitment or a rebase
   // (backtrack_over_commitments); reading it clears it.
   bool take_crossed_commitment() { return std::exchange(crossed_commitment_, false); }
+  // Switches SchedulerOptions::wait_when_only_held for the cycles to come:
+  // an executive that knows no answer from the world is on its way lets the
+  // search work on held tasks, as planning does, rather than wait for nothing.
+  void set_wait_when_only_held(bool wait) { options_.wait_when_only_held = wait; }
   // The knowledge sources in scheduler order (PendingCommitment::source).
   const knowledge_sources::GuardedKnowledgeSource& source(std::uint32_t position) const {
     return sources_[position];

@@ -74,7 +74,8 @@ class BestFirst final : public ks::Strategy {
   }
 
   ks::SearchSettings search_settings() const override {
-    std::vector<std::string> sources{"linearize.codesignation=possible"};
+    std::vector<std::string> sources{"linearize.codesignation=possible",
+                                     "execute.codesignation=possible"};
     if (serendipity_) sources.push_back("extend-range.serendipitous=true");
     return {ks::SearchRegime::kBestFirst, 0, 0, std::move(sources)};
   }

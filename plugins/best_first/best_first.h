@@ -63,7 +63,9 @@
 // (`hold-open-conditions`).
 //
 // Knowledge sources: linearize with codesignation=possible (TWEAK's
-// conflicts, so a finished plan is sound for every grounding); reduce
+// conflicts, so a finished plan is sound for every grounding), and execute
+// with the same reading, so that no step starts inside a conflict that
+// linearize still reports (a postponed possible-only one included); reduce
 // keeps its reachability pruning of new steps.
 //
 // Limits: the plan space of a PDDL problem is infinite (reduce new can

@@ -12,8 +12,11 @@
 //       before A is BEGIN or has started (executing or timed out). An
 //       unexpanded compound step before A blocks it;
 //   (d) A is involved in no unresolved conflict (common/threats.h, as
-//       linearize defines it; option `codesignation` chooses the same reading
-//       as linearize's option of that name): A clobbers no range, and no step
+//       linearize defines it; option `codesignation` chooses the reading and
+//       must be linearize's option of that name, or a step could start
+//       inside a conflict linearize has yet to resolve: the shipped
+//       strategies set both, and `ipem` sets one from the other,
+//       common::kConflictReadingSettings): A clobbers no range, and no step
 //       threatens a range A produces or consumes;
 //   (e) no live executing step B possibly before A (in practice all of them:
 //       execution ordered every parallel step after B) expects an effect that

@@ -108,6 +108,20 @@ TEST(RunCliErrors, BadOptionValuesNameTheOption) {
   EXPECT_TRUE(contains(strategy.err, "unknown strategy 'annealing'")) << strategy.err;
 }
 
+// execute and linearize must read conflicts alike: given two readings,
+// the run is refused, naming both settings.
+TEST(RunCliErrors, ExecuteAndLinearizeGivenDifferentReadingsAreRefused) {
+  const Result r =
+      ipem({"run", scenario("party.scenario"), "--ks-option", "execute.codesignation=necessary",
+            "--ks-option", "linearize.codesignation=possible"});
+  expect_refused(r);
+  EXPECT_TRUE(contains(r.err,
+                       "ipem run: --ks-option 'execute.codesignation=necessary' and "
+                       "'linearize.codesignation=possible' disagree: execute must read "
+                       "conflicts as linearize does"))
+      << r.err;
+}
+
 TEST(RunCliErrors, WrongNumberOfFilesIsAUsageError) {
   expect_usage_error(ipem({"demo", "extra-arg"}), "demo",
                      "'ipem demo' takes no file, found 'extra-arg'");

@@ -134,6 +134,32 @@ TEST(RunCli, TraceIsJsonLinesAndReplaysTheSame) {
   fs::remove(trace_file);
 }
 
+// execute reads conflicts as linearize does (plugins/common/threats.h):
+// best-first reads them with possible codesignation, so fondue-party waits
+// until the conflict it possibly makes is resolved; the user's necessary
+// reading for linearize is execute's too, and then it starts at once.
+TEST(RunCli, ExecuteReadsConflictsAsLinearizeIsToldTo) {
+  const auto party_start = [](const std::string& out) {
+    for (const std::string& line : lines_of(out))
+      if (contains(line, "started     (fondue-party)")) return line;
+    return std::string();
+  };
+  const Result strategy_reading =
+      ipem({"run", scenario("party.scenario"), "--strategy-option", "serendipity=true"});
+  ASSERT_EQ(strategy_reading.exit_code, 0) << strategy_reading.out << strategy_reading.err;
+  const std::size_t resolved = strategy_reading.out.find("unresolved-conflict");
+  ASSERT_NE(resolved, std::string::npos) << strategy_reading.out;
+  EXPECT_LT(resolved, strategy_reading.out.find("started     (fondue-party)"))
+      << strategy_reading.out;
+
+  const Result users_reading =
+      ipem({"run", scenario("party.scenario"), "--strategy-option", "serendipity=true",
+            "--ks-option", "linearize.codesignation=necessary"});
+  ASSERT_EQ(users_reading.exit_code, 0) << users_reading.out << users_reading.err;
+  EXPECT_FALSE(contains(users_reading.out, "unresolved-conflict")) << users_reading.out;
+  EXPECT_TRUE(party_start(users_reading.out).starts_with("[    0.000]")) << users_reading.out;
+}
+
 TEST(RunCli, TraceRecordsTheReplayableArguments) {
   const std::string trace_file = temp_path("dinner.jsonl");
   const Result r = ipem({"run", scenario("dinner.scenario"), "--strategy", "ipem", "--trace",

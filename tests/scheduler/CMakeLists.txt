@@ -7,9 +7,12 @@ target_include_directories(scheduler_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/k
 target_compile_definitions(scheduler_tests PRIVATE
   IPEM_TEST_PLUGIN_ROOT="${PROJECT_BINARY_DIR}/tests/knowledge_sources/plugins")
 
+# execution_conflict_test.cc also runs the template strategy
+# (examples/templates/strategy, built in the tree).
 ipem_add_test(executive_tests
-  SOURCES executive_test.cc commitment_test.cc
-  LIBS ipem_executive ipem_scenario ipem_builtin_plugins ipem_plugin_reduce_static ipem_plugin_linearize_static
+  SOURCES executive_test.cc commitment_test.cc execution_conflict_test.cc
+  LIBS ipem_executive ipem_scenario ipem_builtin_plugins ipem_plugin_fewest_fixes_first_static
+       ipem_plugin_reduce_static ipem_plugin_linearize_static
        ipem_plugin_expand_static ipem_plugin_excise_range_static ipem_plugin_execute_static
        ipem_plugin_excise_timed_out_static ipem_plugin_extend_range_static
        ipem_plugin_excise_redundant_static ipem_plugin_ipem_strategy_static

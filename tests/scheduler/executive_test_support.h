@@ -3,6 +3,7 @@
 // statically, recording the trace, for the executive tests.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -31,12 +32,15 @@ struct ExecutiveRun {
   std::vector<TraceEvent> trace;
   ExecutionResult result;
 
-  // `configure` may change the options before the executive is made.
+  // `add_plugins`, when given, registers more plugins (a strategy of a
+  // test's own) after the built-in ones.
   ExecutiveRun(sim::Scenario read, const std::string& strategy,
-               std::vector<std::string> strategy_settings = {}, ExecutiveOptions options = {})
+               std::vector<std::string> strategy_settings = {}, ExecutiveOptions options = {},
+               const std::function<void(knowledge_sources::Registry&)>& add_plugins = {})
       : scenario(std::move(read)), task(*scenario.task) {
     plugins::common::prepare_hierarchical_task(task);
     plugins::register_builtin_plugins(registry);
+    if (add_plugins) add_plugins(registry);
     std::shared_ptr<const knowledge_sources::Strategy> chosen =
         registry.create_strategy(*registry.find_strategy(strategy), strategy_settings);
     const knowledge_sources::SearchSettings settings = chosen->search_settings();
