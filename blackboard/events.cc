@@ -14,12 +14,14 @@ constexpr std::array<EventKind, kEventKindCount> kKinds = {
     EventKind::kBindingsWithdrawn, EventKind::kRangeAdded,     EventKind::kRangeRemoved,
     EventKind::kCwdFactAdded,      EventKind::kCwdFactRemoved, EventKind::kStepStateChanged,
     EventKind::kStepExpanded,      EventKind::kVariableAdded,  EventKind::kIvarSettled,
+    EventKind::kRangeKept,
 };
 
 constexpr std::array<std::string_view, kEventKindCount> kNames = {
-    "StepAdded",       "StepRemoved",       "OrderAdded",   "OrderRemoved",  "BindingAdded",
-    "SeparationAdded", "BindingsWithdrawn", "RangeAdded",   "RangeRemoved",  "CwdFactAdded",
-    "CwdFactRemoved",  "StepStateChanged",  "StepExpanded", "VariableAdded", "IvarSettled",
+    "StepAdded",    "StepRemoved",     "OrderAdded",        "OrderRemoved",
+    "BindingAdded", "SeparationAdded", "BindingsWithdrawn", "RangeAdded",
+    "RangeRemoved", "CwdFactAdded",    "CwdFactRemoved",    "StepStateChanged",
+    "StepExpanded", "VariableAdded",   "IvarSettled",       "RangeKept",
 };
 
 bool equal_folded(std::string_view a, std::string_view b) {
@@ -115,6 +117,7 @@ std::string describe_event(const Event& event) {
       break;
     case EventKind::kRangeAdded:
     case EventKind::kRangeRemoved:
+    case EventKind::kRangeKept:
       text << " r" << event.range;
       break;
     case EventKind::kCwdFactAdded:

@@ -30,8 +30,9 @@ enum class EventKind : std::uint8_t {
   kStepExpanded,
   kVariableAdded,
   kIvarSettled,
+  kRangeKept,
 };
-inline constexpr std::size_t kEventKindCount = 15;
+inline constexpr std::size_t kEventKindCount = 16;
 
 // A set of event kinds, one bit per kind.
 using EventMask = std::uint32_t;
@@ -74,6 +75,9 @@ std::string describe_event_mask(EventMask mask);
 //                                   are Plan::children(step)
 //   VariableAdded                   lhs (the new node, of no step)
 //   IvarSettled                     lhs (the Ivar the world answered)
+//   RangeKept                       range (Plan::keep_range: producers that
+//                                   reached the plan until now no longer
+//                                   count as alternatives to it)
 // Unused fields keep their defaults, so events compare field by field.
 struct Event {
   EventKind kind = EventKind::kStepAdded;

@@ -44,9 +44,11 @@ Plan::Plan(const PlanningTask& task) : task_(&task), bindings_(task.domain, task
   }
   if (problem().has_htn) build_initial_network();
 
-  // The constructed plan is the base state: nothing before it can be undone.
+  // The constructed plan is the base state: nothing before it can be undone,
+  // and what it holds was there from the start (history position 0).
   events_.clear();
   undo_.clear();
+  for (CwdRecord& fact : cwd_) fact.added_at = 0;
 }
 
 void Plan::add_goal_variables(StepRecord& end_step) {
@@ -261,6 +263,7 @@ bool Plan::set_step_state(StepId step, StepState state) {
   event.old_state = steps_[step].state;
   event.new_state = state;
   steps_[step].state = state;
+  if (state == StepState::kExecuting) steps_[step].started_at = events_.size() + 1;
   record(event, std::move(undo));
   return true;
 }

@@ -176,9 +176,27 @@ class Plan {
   CwdFactId closed_world_horizon(RangeId range) const { return ranges_[range].cwd_horizon; }
   // Every range records the CWD's slot count when it was made: facts in
   // slots at or above it reached the CWD after the range (the world added
-  // them, or re-added them: a re-added fact gets a new slot). extend-range's
-  // serendipitous case extends only to such facts.
+  // them, or re-added them: a re-added fact gets a new slot).
   CwdFactId cwd_horizon(RangeId range) const { return ranges_[range].cwd_horizon; }
+  // Which other producers are news to a range. Positions in the plan's
+  // history are mark() values: an alternative producer reached the plan at
+  // the position right after the event that made it one (a CWD fact's
+  // CwdFactAdded, a step's StepStateChanged to executing; 0 for the facts
+  // and steps the plan was built with), and it is news to `range` when it
+  // came after range_news_after(range): after the range was made, or after
+  // the latest keep_range of it. extend-range extends ranges from
+  // unexecuted steps only to such news, so that a range the planner made
+  // while its alternative was already there, or that the search chose to
+  // keep, is not offered again for the same alternatives.
+  std::size_t range_news_after(RangeId range) const { return ranges_[range].news_after; }
+  std::size_t cwd_fact_added_at(CwdFactId fact) const { return cwd_[fact].added_at; }
+  // 0 for a step that has not started (and for BEGIN, executed from the start).
+  std::size_t step_started_at(StepId step) const { return steps_[step].started_at; }
+  // Records that the producers that reached the plan so far are no longer
+  // news to live `range` (one RangeKept event, undone exactly): the search
+  // declined to extend it to them. False, recording nothing, for a range
+  // that is not live.
+  bool keep_range(RangeId range);
   // The argument positions at which an atom with arguments `args` and CWD
   // fact `fact` possibly but not necessarily agree, ascending; nullopt when
   // some position can never agree (the atoms necessarily differ). Empty
@@ -269,16 +287,20 @@ class Plan {
     StepId parent = kNoStep;
     MethodId method = 0;
     std::vector<StepId> children;
+    std::size_t started_at = 0;  // the history position after it started executing
   };
   struct RangeRecord {
     Range range;
     bool alive = true;
-    CwdFactId cwd_horizon = 0;  // cwd_.size() when made
+    CwdFactId cwd_horizon = 0;   // cwd_.size() when made
+    std::size_t made_at = 0;     // the history position after it was made
+    std::size_t news_after = 0;  // range_news_after: made_at, or the latest keep_range
   };
   struct CwdRecord {
     GroundAtom atom;
     bool alive = true;
     std::vector<RangeId> ranges;
+    std::size_t added_at = 0;  // the history position after it was added; 0 for the init
   };
   struct VariableRecord {
     const TypeSpec* type = nullptr;
@@ -294,6 +316,7 @@ class Plan {
     std::uint32_t consumer_position = 0;
     std::uint32_t fact_position = 0;
     std::vector<std::uint32_t> withdrawn;  // BindingsWithdrawn: constraint indices
+    std::size_t news_after = 0;            // RangeKept: the range's value before
   };
   struct Subscription {
     SubscriptionId id = 0;

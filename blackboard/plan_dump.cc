@@ -97,6 +97,7 @@ std::string Plan::dump() const {
     if (record.alive) {
       out << " " << names.literal(produced_literal(r.id));
       if (range_unsupported(r.id)) out << " unsupported";
+      if (record.news_after != record.made_at) out << " kept until @" << record.news_after;
     } else {
       out << " removed";
     }

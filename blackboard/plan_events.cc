@@ -83,6 +83,10 @@ void Plan::revert(const Event& event, UndoRecord& undo) {
       break;
     case EventKind::kStepStateChanged:
       steps_[event.step].state = event.old_state;
+      if (event.new_state == StepState::kExecuting) steps_[event.step].started_at = 0;
+      break;
+    case EventKind::kRangeKept:
+      ranges_[event.range].news_after = undo.news_after;
       break;
     case EventKind::kStepExpanded: {
       StepRecord& compound = steps_[event.step];

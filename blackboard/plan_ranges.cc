@@ -58,8 +58,14 @@ std::optional<RangeId> Plan::add_range(StepId producer, std::uint32_t effect, St
       codesignate(supplied.args[i], needed.args[i], range_owner(id));
 
   UndoRecord undo = begin_record();
-  ranges_.push_back(
-      {{id, producer, effect, consumer, precondition}, true, static_cast<CwdFactId>(cwd_.size())});
+  // Positions are those right after the event, set before it is recorded so
+  // that listeners see the plan whole.
+  const std::size_t made_at = events_.size() + 1;
+  ranges_.push_back({{id, producer, effect, consumer, precondition},
+                     true,
+                     static_cast<CwdFactId>(cwd_.size()),
+                     made_at,
+                     made_at});
   steps_[producer].produced.push_back(id);
   steps_[consumer].consumed.push_back(id);
   if (producer == kBeginStep) cwd_[effect].ranges.push_back(id);
@@ -68,6 +74,18 @@ std::optional<RangeId> Plan::add_range(StepId producer, std::uint32_t effect, St
   event.range = id;
   record(event, std::move(undo));
   return id;
+}
+
+bool Plan::keep_range(RangeId range) {
+  if (!range_alive(range)) return false;
+  UndoRecord undo = begin_record();
+  undo.news_after = ranges_[range].news_after;
+  ranges_[range].news_after = events_.size() + 1;
+  Event event;
+  event.kind = EventKind::kRangeKept;
+  event.range = range;
+  record(event, std::move(undo));
+  return true;
 }
 
 bool Plan::remove_range(RangeId range) {
@@ -162,9 +180,12 @@ std::optional<RangeId> Plan::add_closed_world_range(StepId consumer, std::uint32
   for (const auto& [variable, object] : separations) separate(variable, object, range_owner(id));
 
   UndoRecord undo = begin_record();
+  const std::size_t made_at = events_.size() + 1;
   ranges_.push_back({{id, kBeginStep, kClosedWorldEffect, consumer, precondition},
                      true,
-                     static_cast<CwdFactId>(cwd_.size())});
+                     static_cast<CwdFactId>(cwd_.size()),
+                     made_at,
+                     made_at});
   steps_[kBeginStep].produced.push_back(id);
   steps_[consumer].consumed.push_back(id);
   Event event;
@@ -193,7 +214,7 @@ std::optional<CwdFactId> Plan::add_cwd_fact(const GroundAtom& atom) {
   if (in_cwd(atom)) return std::nullopt;
   UndoRecord undo = begin_record();
   const auto id = static_cast<CwdFactId>(cwd_.size());
-  cwd_.push_back({atom, true, {}});
+  cwd_.push_back({atom, true, {}, events_.size() + 1});
   // ObjectIds are the objects' own codesignation nodes, so the atom's
   // arguments serve as the literal's nodes directly.
   begin_effects_.push_back({atom.predicate, true, std::span<const VarId>(cwd_.back().atom.args)});

@@ -166,6 +166,7 @@ ExecutionResult Executive::run() {
         if (repair_deadline_ && cycle_ >= *repair_deadline_) {
           repair_deadline_.reset();
           if (result_.restarts < options_.max_restarts) {
+            emit_path();
             emit(TraceEvent::Kind::kRestarted,
                  "starting afresh with the same goals: the repair after the world's change "
                  "reached no commitment within its cycle budget");
@@ -191,10 +192,16 @@ ExecutionResult Executive::run() {
         if (goals_achieved())
           return finish(ExecutionOutcome::kGoalsAchieved,
                         "the goals hold in the world and the plan is done");
+        // A flawless plan none of whose steps can start, with nothing left
+        // to happen in the world, is a dead end like any other: the search
+        // may have kept a range the world had made unnecessary, leaving a
+        // step no precondition grounds. A fresh plan from the CWD as it is
+        // now may do without it.
         if (!wait_for_world())
-          return finish(ExecutionOutcome::kUnreachable,
-                        "the plan has no flaw left, but its actions can never be executed "
-                        "(is a knowledge source of class unexecuted-action loaded?)");
+          if (std::optional<ExecutionResult> done =
+                  dead_end("the plan has no flaw left, but its actions can never be executed (is a "
+                           "knowledge source of class unexecuted-action loaded?)"))
+            return *done;
         break;
       case RunStatus::kWaiting:
         repair_deadline_.reset();
@@ -216,19 +223,10 @@ ExecutionResult Executive::run() {
                         "release it (" +
                             scheduler_->status_message() + ")");
         break;
-      case RunStatus::kNoSolution: {
-        const std::string why = scheduler_->status_message();
-        if (restarted_once_ && observation_serial_ == serial_at_restart_)
-          return finish(ExecutionOutcome::kUnreachable,
-                        "no plan reaches the goals from what is known of the world: " + why);
-        if (result_.restarts >= options_.max_restarts)
-          return finish(
-              ExecutionOutcome::kUnreachable,
-              "no plan after " + std::to_string(result_.restarts) + " fresh starts: " + why);
-        emit(TraceEvent::Kind::kRestarted, "starting afresh with the same goals: " + why);
-        restart();
+      case RunStatus::kNoSolution:
+        if (std::optional<ExecutionResult> done = dead_end(scheduler_->status_message()))
+          return *done;
         break;
-      }
       case RunStatus::kStopped:
         return finish(ExecutionOutcome::kStopped, scheduler_->status_message());
       case RunStatus::kTimeLimit:
@@ -239,8 +237,20 @@ ExecutionResult Executive::run() {
   }
 }
 
+std::optional<ExecutionResult> Executive::dead_end(const std::string& why) {
+  if (restarted_once_ && observation_serial_ == serial_at_restart_)
+    return finish(ExecutionOutcome::kUnreachable,
+                  "no plan reaches the goals from what is known of the world: " + why);
+  if (result_.restarts >= options_.max_restarts)
+    return finish(ExecutionOutcome::kUnreachable,
+                  "no plan after " + std::to_string(result_.restarts) + " fresh starts: " + why);
+  emit_path();  // the decisions that led to the dead end, before it is left
+  emit(TraceEvent::Kind::kRestarted, "starting afresh with the same goals: " + why);
+  restart();
+  return std::nullopt;
+}
+
 void Executive::restart() {
-  emit_path();
   ++result_.restarts;
   restarted_once_ = true;
   serial_at_restart_ = observation_serial_;

@@ -27,9 +27,10 @@
 // policies (3.4.1) applies: carry on backtracking past the commitment to
 // earlier choice points (depth-first strategies only; what the world did
 // since is posted again), or start afresh on a new plan for the same goals
-// from what is known of the world now. Either way a search exhausted with no
-// new observation since the last fresh start means the goals cannot be
-// reached.
+// from what is known of the world now. A flawless plan none of whose steps
+// can ever start, with nothing left to happen in the world, is such a dead
+// end too, and starts afresh. Either way a dead end with no new observation
+// since the last fresh start means the goals cannot be reached.
 //
 // Time is the effector's. With cycle_time > 0 every planning cycle costs
 // that much simulated time, so the world can change while the planner
@@ -175,6 +176,10 @@ class Executive {
   };
 
   void make_scheduler();
+  // The search below the last commitment or world change is at a dead end
+  // (`why`): starts afresh, or ends the run when that cannot help (no new
+  // observation since the last fresh start, or max_restarts reached).
+  std::optional<ExecutionResult> dead_end(const std::string& why);
   void restart();
   // A world change arrived: starts the repair's cycle budget unless one runs.
   void start_repair_clock();

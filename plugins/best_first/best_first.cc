@@ -307,10 +307,10 @@ ks::StrategyInfo best_first_info() {
                        "nothing else is left."),
        ks::bool_option("serendipity", false,
                        "Extend a range from an unexecuted step to the CWD when the world has "
-                       "since made its proposition true (sets extend-range.serendipitous). Off: "
-                       "the extension is the flaw's only fix, so the search cannot decline it, "
-                       "and repairs with it on wander more often than they gain "
-                       "(docs/performance.md, Repair latency)."),
+                       "since made its proposition true (sets extend-range.serendipitous); the "
+                       "search may decline each extension (extend-range's keep fix). Off by "
+                       "default: measured before keep existed, repairs with it on wandered more "
+                       "often than they gained (docs/performance.md, Repair latency)."),
        ks::enum_option("hold-open-conditions", {"below-compound", "below-producer"},
                        "below-compound",
                        "HTN: hold an open condition while any unexpanded compound step may come "

@@ -1,7 +1,9 @@
 #include "plugins/extend_range/extend_range.h"
 
+#include <algorithm>
 #include <optional>
 #include <sstream>
+#include <tuple>
 
 #include "blackboard/plan_names.h"
 #include "plugins/common/flaw_classes.h"
@@ -21,15 +23,37 @@ using knowledge_sources::OptionValues;
 using knowledge_sources::StepRange;
 
 constexpr double kExtendCost = 0;
+constexpr double kKeepCost = 0;
 
-// Whether a live step that may come before `consumer` possibly clobbers
-// `literal` under `bindings`: the conflict a range from BEGIN to `consumer`
-// protecting `literal` would have.
-bool clobbered_before(const bb::Plan& plan, const bb::Codesignation& bindings, bb::StepId consumer,
-                      const bb::PlanLiteral& literal) {
+// A producer a range could start at instead: BEGIN with a CWD fact (or
+// kClosedWorldEffect), or an executing step with one of its effects.
+struct Replacement {
+  bb::StepId producer = bb::kBeginStep;
+  std::uint32_t effect = 0;
+  friend auto operator<=>(const Replacement&, const Replacement&) = default;
+};
+
+// The executing steps, the only steps other than BEGIN a range from an
+// unexecuted step may move to; found once per call.
+std::vector<bb::StepId> executing_steps(const bb::Plan& plan) {
+  std::vector<bb::StepId> out;
+  for (bb::StepId step = 0; step < plan.step_count(); ++step)
+    if (plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
+        plan.state(step) == bb::StepState::kExecuting)
+      out.push_back(step);
+  return out;
+}
+
+// Whether a live step other than `producer` and `consumer` that may come
+// after `producer` and before `consumer` possibly clobbers `literal` under
+// `bindings`: the conflict a range from `producer` to `consumer` protecting
+// `literal` would have.
+bool clobbered_between(const bb::Plan& plan, const bb::Codesignation& bindings, bb::StepId producer,
+                       bb::StepId consumer, const bb::PlanLiteral& literal) {
   for (bb::StepId step = 0; step < plan.step_count(); ++step) {
-    if (step == consumer || !common::can_clobber(plan, step) ||
-        !plan.possibly_before(step, consumer))
+    if (step == consumer || step == producer || !common::can_clobber(plan, step) ||
+        !plan.possibly_before(step, consumer) ||
+        (producer != bb::kBeginStep && !plan.possibly_before(producer, step)))
       continue;
     for (const bb::PlanLiteral& effect : plan.effects(step))
       if (common::literal_clobbers(bindings, effect, literal, ThreatCodesignation::kPossible))
@@ -53,49 +77,64 @@ bool any_fact_possibly_matches(const bb::Plan& plan, const bb::Codesignation& bi
 class ExtendRange final : public KnowledgeSource {
  public:
   explicit ExtendRange(const OptionValues& options)
-      : info_(extend_range_info()), serendipitous_(options.get_bool("serendipitous")) {}
+      : info_(extend_range_info()),
+        serendipitous_(options.get_bool("serendipitous")),
+        executing_producers_(options.get_bool("executing-producers")) {}
 
   const KnowledgeSourceInfo& info() const override { return info_; }
 
   void detect(const bb::Plan& plan, StepRange steps, std::vector<Flaw>& out) const override {
     const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
     std::optional<bb::Codesignation> scratch;  // copied only if some range is a candidate
+    std::optional<std::vector<bb::StepId>> executing;
     for (bb::StepId consumer = steps.first; consumer < last; ++consumer) {
       if (!plan.alive(consumer)) continue;
-      for (bb::RangeId r : plan.ranges_consumed_by(consumer))
-        if (candidate(plan, r) && !replacements(plan, r, scratch).empty())
+      for (bb::RangeId r : plan.ranges_consumed_by(consumer)) {
+        if (!candidate(plan, r)) continue;
+        if (!executing) executing = executing_steps(plan);
+        if (!replacements(plan, r, *executing, scratch).empty())
           out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, 0}});
+      }
     }
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
     if (!matches(plan, flaw)) return {};
     std::optional<bb::Codesignation> scratch;
+    const bb::RangeId range = flaw.key[2];
     std::vector<Fix> out;
-    for (std::uint32_t fact : replacements(plan, flaw.key[2], scratch))
-      out.push_back(Fix{kExtend, {bb::kBeginStep, fact}, true, kExtendCost});
+    for (const Replacement& r : replacements(plan, range, executing_steps(plan), scratch))
+      out.push_back(Fix{kExtend, {r.producer, r.effect}, true, kExtendCost});
+    if (!out.empty() && declinable(plan, range))
+      out.push_back(Fix{kKeep, {range}, true, kKeepCost});
     return out;
   }
 
   bool apply(bb::Plan& plan, const Flaw& flaw, const Fix& fix) const override {
-    if (fix.kind != kExtend || fix.data[0] != bb::kBeginStep || !matches(plan, flaw)) return false;
+    if (!matches(plan, flaw)) return false;
+    const bb::RangeId range = flaw.key[2];
+    std::optional<bb::Codesignation> scratch;
+    const std::vector<Replacement> offered =
+        replacements(plan, range, executing_steps(plan), scratch);
+    if (offered.empty()) return false;  // the flaw is gone
+    if (fix.kind == kKeep)
+      return fix.data[0] == range && declinable(plan, range) && plan.keep_range(range);
+    const Replacement chosen{fix.data[0], fix.data[1]};
+    if (fix.kind != kExtend || !std::binary_search(offered.begin(), offered.end(), chosen))
+      return false;
     const bb::StepId consumer = flaw.key[0];
     const std::uint32_t precondition = flaw.key[1];
     const bb::PlanLiteral literal = plan.preconditions(consumer)[precondition];
-    const std::uint32_t fact = fix.data[1];
+    if (!plan.remove_range(range)) return false;
     std::optional<bb::RangeId> extended;
-    if (literal.positive) {
-      if (fact == bb::kClosedWorldEffect || !plan.cwd_fact_alive(fact) ||
-          plan.cwd_fact(fact).predicate != literal.predicate || !plan.remove_range(flaw.key[2]))
-        return false;
-      extended = plan.add_range(bb::kBeginStep, fact, consumer, precondition);
-    } else {
-      if (fact != bb::kClosedWorldEffect || !plan.remove_range(flaw.key[2]) ||
-          any_fact_possibly_matches(plan, plan.bindings(), literal))
-        return false;
+    if (chosen.producer == bb::kBeginStep && chosen.effect == bb::kClosedWorldEffect) {
+      if (any_fact_possibly_matches(plan, plan.bindings(), literal)) return false;
       extended = plan.add_closed_world_range(consumer, precondition);
+    } else {
+      extended = plan.add_range(chosen.producer, chosen.effect, consumer, precondition);
     }
-    return extended && !clobbered_before(plan, plan.bindings(), consumer, literal);
+    return extended &&
+           !clobbered_between(plan, plan.bindings(), chosen.producer, consumer, literal);
   }
 
   std::string describe(const bb::Plan& plan, const Flaw& flaw) const override {
@@ -106,7 +145,19 @@ class ExtendRange final : public KnowledgeSource {
       const bb::PlanNamer names(plan);
       out << " " << names.literal(plan.consumed_literal(range)) << " from "
           << names.labelled_step(plan.range(range).producer) << " to "
-          << names.labelled_step(flaw.key[0]) << " could start at BEGIN";
+          << names.labelled_step(flaw.key[0]) << " could start ";
+      std::vector<bb::StepId> producers;
+      if (matches(plan, flaw)) {
+        std::optional<bb::Codesignation> scratch;
+        for (const Replacement& r : replacements(plan, range, executing_steps(plan), scratch))
+          if (std::find(producers.begin(), producers.end(), r.producer) == producers.end())
+            producers.push_back(r.producer);
+      }
+      if (producers.empty()) out << "earlier";
+      for (std::size_t i = 0; i < producers.size(); ++i)
+        out << (i == 0 ? "at " : " or at ")
+            << (producers[i] == bb::kBeginStep ? std::string("BEGIN")
+                                               : names.labelled_step(producers[i]));
     }
     return out.str();
   }
@@ -117,7 +168,8 @@ class ExtendRange final : public KnowledgeSource {
     if (!plan.range_alive(range)) return false;
     const bb::StepId producer = plan.range(range).producer;
     if (!plan.alive(producer) || plan.kind(producer) != bb::StepKind::kPrimitive) return false;
-    return plan.state(producer) != bb::StepState::kUnexecuted || serendipitous_;
+    return plan.state(producer) != bb::StepState::kUnexecuted || serendipitous_ ||
+           executing_producers_;
   }
 
   // The flaw's range still qualifies and still is what the key says.
@@ -127,56 +179,85 @@ class ExtendRange final : public KnowledgeSource {
            plan.range(range).precondition == flaw.key[1];
   }
 
-  // The CWD facts (or kClosedWorldEffect) a range from BEGIN could replace
-  // `range` with, ascending. `scratch` is a copy of the plan's bindings,
-  // made on first need and left as it was found.
-  std::vector<std::uint32_t> replacements(const bb::Plan& plan, bb::RangeId range,
-                                          std::optional<bb::Codesignation>& scratch) const {
+  // Only the extension of a range from an unexecuted step is a choice the
+  // search may decline; one from an executed step keeps what it achieved.
+  static bool declinable(const bb::Plan& plan, bb::RangeId range) {
+    return plan.state(plan.range(range).producer) == bb::StepState::kUnexecuted;
+  }
+
+  // The producers `range` could start at instead, ascending. `executing` is
+  // executing_steps(plan); `scratch` a copy of the plan's bindings, made on
+  // first need and left as it was found.
+  std::vector<Replacement> replacements(const bb::Plan& plan, bb::RangeId range,
+                                        const std::vector<bb::StepId>& executing,
+                                        std::optional<bb::Codesignation>& scratch) const {
     const bb::StepId consumer = plan.range(range).consumer;
     const bb::PlanLiteral literal = plan.consumed_literal(range);
-    // The serendipitous case looks only at facts the world added after the
-    // range was made: a range made while the fact was already there was
-    // the planner's choice (BEGIN's fact may be clobbered before the
-    // consumer), and extending it would undo that choice over and over.
-    const bool serendipity = plan.state(plan.range(range).producer) == bb::StepState::kUnexecuted;
-    if (serendipity && !literal.positive) return {};
-    std::vector<bb::CwdFactId> facts;
-    for (bb::CwdFactId f = serendipity ? plan.cwd_horizon(range) : 0; f < plan.cwd_slot_count();
-         ++f)
-      if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate == literal.predicate &&
-          plan.cwd_fact(f).args.size() == literal.args.size())
-        facts.push_back(f);
+    const bool executed = plan.state(plan.range(range).producer) != bb::StepState::kUnexecuted;
+    // From an unexecuted producer, only news counts (Plan::range_news_after):
+    // an alternative that was there when the range was made was passed over
+    // by the planner (BEGIN's fact may be clobbered before the consumer), and
+    // one the search declined (keep) stays declined; offering them again
+    // would let the search undo and redo its choice without end.
+    const std::size_t news_after = plan.range_news_after(range);
+    std::vector<Replacement> candidates;
+    if (literal.positive && (executed || serendipitous_)) {
+      // Slots below the range's CWD horizon were added before it was made.
+      for (bb::CwdFactId f = executed ? 0 : plan.cwd_horizon(range); f < plan.cwd_slot_count(); ++f)
+        if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate == literal.predicate &&
+            plan.cwd_fact(f).args.size() == literal.args.size() &&
+            (executed || plan.cwd_fact_added_at(f) > news_after))
+          candidates.push_back({bb::kBeginStep, f});
+    }
+    if (!executed && executing_producers_) {
+      for (bb::StepId step : executing) {
+        if (step == consumer || plan.step_started_at(step) <= news_after ||
+            !plan.necessarily_before(step, consumer))
+          continue;
+        const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+        for (std::uint32_t e = 0; e < effects.size(); ++e)
+          if (effects[e].predicate == literal.predicate &&
+              effects[e].positive == literal.positive &&
+              effects[e].args.size() == literal.args.size())
+            candidates.push_back({step, e});
+      }
+    }
+    const bool closed_world = executed && !literal.positive;
+    if (candidates.empty() && !closed_world) return {};
     // Withdrawing R's bindings only loosens the classes: what is possible
-    // now stays possible, so these rule a negative literal out cheaply.
-    if (literal.positive ? facts.empty()
-                         : any_fact_possibly_matches(plan, plan.bindings(), literal) ||
-                               clobbered_before(plan, plan.bindings(), consumer, literal))
-      return {};
+    // now stays possible, so these rule the closed world out cheaply.
+    const bool closed_world_open =
+        closed_world && !any_fact_possibly_matches(plan, plan.bindings(), literal) &&
+        !clobbered_between(plan, plan.bindings(), bb::kBeginStep, consumer, literal);
+    if (candidates.empty() && !closed_world_open) return {};
 
     if (!scratch) scratch.emplace(plan.bindings());
     const std::size_t before_withdrawal = scratch->mark();
     scratch->withdraw(bb::range_owner(range));
-    std::vector<std::uint32_t> out;
-    if (literal.positive) {
-      for (bb::CwdFactId f : facts) {
-        const std::size_t before_binding = scratch->mark();
-        const std::vector<bb::ObjectId>& objects = plan.cwd_fact(f).args;
-        bool bound = true;
-        for (std::size_t i = 0; bound && i < objects.size(); ++i)
-          bound = scratch->codesignate(literal.args[i], objects[i]);
-        if (bound && !clobbered_before(plan, *scratch, consumer, literal)) out.push_back(f);
-        scratch->undo_to(before_binding);
-      }
-    } else if (!any_fact_possibly_matches(plan, *scratch, literal) &&
-               !clobbered_before(plan, *scratch, consumer, literal)) {
-      out.push_back(bb::kClosedWorldEffect);
+    std::vector<Replacement> out;
+    for (const Replacement& candidate : candidates) {
+      const std::size_t before_binding = scratch->mark();
+      bool bound = true;
+      for (std::size_t i = 0; bound && i < literal.args.size(); ++i)
+        bound = scratch->codesignate(
+            literal.args[i], candidate.producer == bb::kBeginStep
+                                 ? plan.cwd_fact(candidate.effect).args[i]
+                                 : plan.effects(candidate.producer)[candidate.effect].args[i]);
+      if (bound && !clobbered_between(plan, *scratch, candidate.producer, consumer, literal))
+        out.push_back(candidate);
+      scratch->undo_to(before_binding);
     }
+    if (closed_world_open && !any_fact_possibly_matches(plan, *scratch, literal) &&
+        !clobbered_between(plan, *scratch, bb::kBeginStep, consumer, literal))
+      out.push_back({bb::kBeginStep, bb::kClosedWorldEffect});
     scratch->undo_to(before_withdrawal);
+    std::sort(out.begin(), out.end());
     return out;
   }
 
   KnowledgeSourceInfo info_;
   bool serendipitous_;
+  bool executing_producers_;
 };
 
 }  // namespace
@@ -186,26 +267,34 @@ KnowledgeSourceInfo extend_range_info() {
   return KnowledgeSourceInfo{
       "extend-range",
       "1.0",
-      "Finds the protection ranges whose consumer the current world description could support "
-      "directly (paper 3.3.4): a CWD fact that matches the consumer's precondition once the "
-      "range's own bindings are withdrawn (or, for a negative precondition, the closed world), "
-      "with no step before the consumer that could clobber it. The fix replaces the range by "
-      "one from BEGIN. On by default for ranges from executed steps, whose effect has appeared "
-      "in the world; for ranges from unexecuted steps (serendipity) only on request, and only to "
-      "facts the world added after the range was made.",
+      "Finds the protection ranges that could start earlier (paper 3.3.4): at BEGIN, when a CWD "
+      "fact matches the consumer's precondition once the range's own bindings are withdrawn "
+      "(or, for a negative precondition, the closed world), or at an executing step that "
+      "produces it, with no step in between that could clobber it. The fix replaces the range. "
+      "On by default for ranges from executed steps, whose effect has appeared in the world, "
+      "and for ranges from unexecuted steps to an executing step that started after the range "
+      "was made; from unexecuted steps to the world (serendipity) only on request, and only to "
+      "facts the world added after the range was made. The extension of a range from an "
+      "unexecuted step may be declined (keep), and is not offered again for the same "
+      "alternatives.",
       std::string(common::kUnextendedRange),
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kOrderAdded |
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |
           EventKind::kCwdFactAdded | EventKind::kCwdFactRemoved | EventKind::kStepStateChanged |
-          EventKind::kStepExpanded,
+          EventKind::kStepExpanded | EventKind::kRangeKept,
       {knowledge_sources::bool_option(
-          "serendipitous", false,
-          "Also extend ranges produced by unexecuted steps when the world has since added what "
-          "they would produce (the paper's serendipitous case: longer ranges interact more). "
-          "Positive preconditions only; facts already in the world when the range was made do "
-          "not count.")},
-      {"extend"}};
+           "serendipitous", false,
+           "Also extend ranges produced by unexecuted steps when the world has since added what "
+           "they would produce (the paper's serendipitous case: longer ranges interact more). "
+           "Positive preconditions only; facts already in the world when the range was made do "
+           "not count."),
+       knowledge_sources::bool_option(
+           "executing-producers", true,
+           "Also extend ranges produced by unexecuted steps to an executing step earlier in the "
+           "plan that produces the same proposition and started after the range was made (paper "
+           "3.3.4: a producer before the range's own).")},
+      {"extend", "keep"}};
 }
 
 knowledge_sources::KnowledgeSourceFactory extend_range_factory() {

@@ -136,6 +136,44 @@ TEST_F(PlanUndoTest, StepStateChanged) {
   EXPECT_EQ(plan_.state(pick_), StepState::kExecuting);
 }
 
+TEST_F(PlanUndoTest, RangeKept) {
+  const RangeId range = plan_.ranges_consumed_by(put_)[0];
+  const std::size_t made = plan_.range_news_after(range);
+  EXPECT_GT(made, 0u);
+  expect_exact_undo([&] { return plan_.keep_range(range); }, {EventKind::kRangeKept});
+  EXPECT_EQ(plan_.range_news_after(range), made);
+  ASSERT_TRUE(plan_.keep_range(range));
+  EXPECT_EQ(plan_.range_news_after(range), plan_.mark());
+  // A kept range kept again moves on; undo goes back one keep at a time.
+  const std::size_t first_keep = plan_.mark();
+  ASSERT_TRUE(plan_.add_cwd_fact({kHolding, {kB}}));
+  expect_exact_undo([&] { return plan_.keep_range(range); }, {EventKind::kRangeKept});
+  EXPECT_EQ(plan_.range_news_after(range), first_keep);
+  ASSERT_TRUE(plan_.remove_range(range));
+  const std::size_t mark = plan_.mark();
+  EXPECT_FALSE(plan_.keep_range(range));  // not live: nothing recorded
+  EXPECT_EQ(plan_.mark(), mark);
+}
+
+// History positions: what reached the plan when, for "is it news to this
+// range?" (Plan::range_news_after). The constructed plan is position 0.
+TEST_F(PlanUndoTest, HistoryPositionsOfFactsStartsAndRanges) {
+  EXPECT_EQ(plan_.cwd_fact_added_at(*plan_.find_cwd_fact({kOn, {kC, kA}})), 0u);
+  EXPECT_GT(plan_.step_started_at(pick_), 0u);
+  EXPECT_EQ(plan_.step_started_at(put_), 0u);
+  const CwdFactId holding = *plan_.add_cwd_fact({kHolding, {kB}});
+  EXPECT_EQ(plan_.cwd_fact_added_at(holding), plan_.mark());
+  const std::size_t before = plan_.mark();
+  ASSERT_TRUE(plan_.set_step_state(put_, StepState::kExecuting));
+  EXPECT_EQ(plan_.step_started_at(put_), plan_.mark());
+  EXPECT_GT(plan_.step_started_at(put_), plan_.range_news_after(plan_.ranges_consumed_by(put_)[0]));
+  plan_.undo_to(before);
+  EXPECT_EQ(plan_.step_started_at(put_), 0u);
+  const RangeId range = *plan_.add_range(kBeginStep, *plan_.find_cwd_fact({kClear, {kB}}), put_, 1);
+  EXPECT_EQ(plan_.range_news_after(range), plan_.mark());
+  EXPECT_LT(plan_.cwd_fact_added_at(holding), plan_.range_news_after(range));
+}
+
 TEST_F(PlanUndoTest, StepExpanded) {
   const std::vector<VarId> pick_args = {plan_.args(move_)[0], kFreshVariable};
   const StepId child_pick = *plan_.add_primitive_step(kPick, pick_args);
@@ -258,6 +296,11 @@ TEST(EventKinds, NamesRoundTripAndMasksParse) {
   order.step = 3;
   order.other_step = 5;
   EXPECT_EQ(describe_event(order), "OrderAdded s3 < s5");
+  Event kept;
+  kept.kind = EventKind::kRangeKept;
+  kept.range = 4;
+  EXPECT_EQ(describe_event(kept), "RangeKept r4");
+  EXPECT_EQ(parse_event_kind("rangekept"), EventKind::kRangeKept);
 }
 
 }  // namespace

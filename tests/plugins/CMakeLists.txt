@@ -16,6 +16,7 @@ ipem_add_test(plugins_tests
     execute_test.cc
     excise_timed_out_test.cc
     extend_range_test.cc
+    extend_range_choices_test.cc
     excise_redundant_test.cc
     modules_test.cc
   LIBS

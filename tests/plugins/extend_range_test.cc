@@ -39,12 +39,15 @@ TEST_F(ExtendRangeFigure1, InfoDeclaresTheFlawClassFixAndOption) {
   EXPECT_EQ(info.name, "extend-range");
   EXPECT_EQ(info.version, "1.0");
   EXPECT_EQ(info.flaw_class, "unextended-range");
-  EXPECT_EQ(info.fix_kinds, std::vector<std::string>{"extend"});
-  ASSERT_EQ(info.options.size(), 1u);
+  EXPECT_EQ(info.fix_kinds, (std::vector<std::string>{"extend", "keep"}));
+  ASSERT_EQ(info.options.size(), 2u);
   EXPECT_EQ(info.options[0].name, "serendipitous");
   EXPECT_EQ(info.options[0].default_value, "false");
+  EXPECT_EQ(info.options[1].name, "executing-producers");
+  EXPECT_EQ(info.options[1].default_value, "true");
   EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kCwdFactAdded));
   EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kStepStateChanged));
+  EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kRangeKept));
 }
 
 TEST_F(ExtendRangeFigure1, AnExecutedEffectThatAppearsInTheWorldIsExtended) {
@@ -84,7 +87,7 @@ TEST_F(ExtendRangeFigure1, AnUnexecutedProducerIsExtendedOnlyWhenSerendipitous) 
   const auto serendipitous = make_extend_range({"serendipitous=true"});
   ASSERT_EQ(detect_all(*serendipitous, plan_), std::vector<ks::Flaw>{clear_b_});
   const std::vector<ks::Fix> fixes = serendipitous->fixes(plan_, clear_b_);
-  ASSERT_EQ(fixes.size(), 1u);
+  ASSERT_EQ(fixes.size(), 2u);  // extend, or keep (extend_range_choices_test.cc)
   EXPECT_FALSE(extend_->apply(plan_, clear_b_, fixes[0]));  // not this instance's case
   EXPECT_FALSE(contains(detect_all(*make_excise_redundant(), plan_), flaw(unstack_)));
   apply_and_undo(*serendipitous, plan_, clear_b_, fixes[0], [&] {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -183,6 +184,24 @@ TEST(Executive, AGoalNoPlanReachesEndsTheRunUnreachableSayingWhy) {
   // a second would only repeat it.
   EXPECT_EQ(result.restarts, 1u);
   EXPECT_LE(find_event(run.trace, 0, {Kind::kRestarted, {"starting afresh"}}), run.trace.size());
+}
+
+// examples/plugins/bind-variable: without the plugin, `paint`'s colour is
+// bound by nothing, so the flawless plan can never start. That is a dead
+// end like any other: one fresh start, then (nothing new observed) the run
+// ends, saying why.
+TEST(Executive, AFlawlessPlanThatCanNeverStartIsADeadEnd) {
+  ExecutiveRun run(sim::read_scenario(std::filesystem::path(IPEM_SOURCE_DIR) / "examples" /
+                                      "plugins" / "bind-variable" / "box.scenario"),
+                   "best-first");
+  const ExecutionResult& result = run.run();
+  EXPECT_EQ(result.outcome, ExecutionOutcome::kUnreachable) << run.dump();
+  EXPECT_EQ(result.restarts, 1u) << run.dump();
+  EXPECT_EQ(result.executions, 0u);
+  EXPECT_NE(result.message.find("no plan reaches the goals from what is known of the world: the "
+                                "plan has no flaw left, but its actions can never be executed"),
+            std::string::npos)
+      << result.message;
 }
 
 TEST(Executive, TheHorizonAndTheCycleBudgetEndTheRun) {
