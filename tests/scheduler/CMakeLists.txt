@@ -1,5 +1,5 @@
 ipem_add_test(scheduler_tests
-  SOURCES flaw_detector_test.cc scheduler_test.cc decline_extension_test.cc
+  SOURCES flaw_detector_test.cc scheduler_test.cc extension_choices_test.cc
   LIBS ipem_scheduler ipem_pddl ipem_solution ipem_plugin_test_good_static
        ipem_plugin_test_throwing_static ipem_plugin_reduce_static ipem_plugin_linearize_static
        ipem_plugin_expand_static ipem_plugin_ipem_strategy_static ipem_plugin_best_first_static

@@ -1,8 +1,11 @@
-// A serendipitous range extension (paper 3.3.4) is a choice the search may
+// The choices range extension (paper 3.3.4) gives the search, as the
+// scheduler runs them. A serendipitous extension is a choice the search may
 // decline (extend-range's keep fix): here taking it leads to a dead end,
 // and the plan is found only by keeping the range as it is. Before keep
 // existed the extension was the flaw's only fix, so the search was forced
-// into it and the space below the world's change was exhausted.
+// into it and the space below the world's change was exhausted. And a range
+// from an unexecuted step moves to an executing step that produces the
+// same, so the unexecuted one goes as redundant.
 
 #include <gtest/gtest.h>
 
@@ -39,9 +42,9 @@ constexpr std::string_view kDomain = R"(
 constexpr std::string_view kProblem = R"(
 (define (problem p) (:domain spoil) (:init) (:goal (goal))))";
 
-class DeclineExtension : public ::testing::TestWithParam<std::string> {
+class ExtensionChoices : public ::testing::TestWithParam<std::string> {
  protected:
-  DeclineExtension() : task_(pddl::read_strings(kDomain, kProblem, "spoil.pddl", "p.pddl")) {
+  ExtensionChoices() : task_(pddl::read_strings(kDomain, kProblem, "spoil.pddl", "p.pddl")) {
     for (const ks::PluginInfo& info :
          {IPEM_STATIC_PLUGIN_INFO(reduce)(), IPEM_STATIC_PLUGIN_INFO(linearize)(),
           IPEM_STATIC_PLUGIN_INFO(extend_range)(), IPEM_STATIC_PLUGIN_INFO(excise_redundant)(),
@@ -93,7 +96,7 @@ class DeclineExtension : public ::testing::TestWithParam<std::string> {
     return *scheduler_;
   }
 
-  bb::PlanningTask task_;
+  bb::PlanningTask task_;  // a test may read another task before making plan_
   ks::Registry registry_;
   std::unique_ptr<bb::Plan> plan_;
   std::unique_ptr<Scheduler> scheduler_;
@@ -102,7 +105,7 @@ class DeclineExtension : public ::testing::TestWithParam<std::string> {
   bb::RangeId p_range_ = 0;
 };
 
-TEST_P(DeclineExtension, TheSearchKeepsTheRangeWhenExtendingItLeadsNowhere) {
+TEST_P(ExtensionChoices, TheSearchKeepsTheRangeWhenExtendingItLeadsNowhere) {
   plan_then_world_adds_p();
   Scheduler& scheduler = start();
   Budget budget;
@@ -125,7 +128,50 @@ TEST_P(DeclineExtension, TheSearchKeepsTheRangeWhenExtendingItLeadsNowhere) {
   EXPECT_TRUE(plan.necessarily_before(make_r, make_p_));
 }
 
-INSTANTIATE_TEST_SUITE_P(BothStrategies, DeclineExtension, ::testing::Values("ipem", "best-first"),
+// make-both, executing, will also produce (l), which use takes from
+// make-l: the range moves to make-both and make-l goes.
+constexpr std::string_view kBothDomain = R"(
+(define (domain both) (:requirements :strips)
+  (:predicates (l) (g1) (g2))
+  (:action make-l :parameters () :precondition (and) :effect (l))
+  (:action make-both :parameters () :precondition (and) :effect (and (l) (g2)))
+  (:action use :parameters () :precondition (l) :effect (g1))))";
+constexpr std::string_view kBothProblem = R"(
+(define (problem p) (:domain both) (:init) (:goal (and (g1) (g2)))))";
+
+TEST_P(ExtensionChoices, ARangeMovesToAnExecutingStepAndItsOldProducerGoes) {
+  task_ = pddl::read_strings(kBothDomain, kBothProblem, "both.pddl", "p.pddl");
+  plan_ = std::make_unique<bb::Plan>(task_);
+  const bb::StepId use = *plan_->add_primitive_step(action("use"));
+  const bb::StepId make_l = *plan_->add_primitive_step(action("make-l"));
+  const bb::StepId make_both = *plan_->add_primitive_step(action("make-both"));
+  ASSERT_TRUE(plan_->add_range(use, 0, bb::kEndStep, 0));
+  ASSERT_TRUE(plan_->add_range(make_both, 1, bb::kEndStep, 1));
+  ASSERT_TRUE(plan_->add_range(make_l, 0, use, 0));
+  // make-both starts (execution orders every parallel step after it).
+  ASSERT_TRUE(plan_->add_order(make_both, make_l));
+  ASSERT_TRUE(plan_->add_order(make_both, use));
+  ASSERT_TRUE(plan_->set_step_state(make_both, bb::StepState::kExecuting));
+  Scheduler& scheduler = start();
+  Budget budget;
+  budget.cycles = 100;
+  ASSERT_EQ(scheduler.run(budget), RunStatus::kSolved) << scheduler.status_message();
+  std::string all;
+  for (const std::string& d : decisions_) all += d + "\n";
+  EXPECT_NE(all.find("unextended-range -> extend"), std::string::npos) << all;
+  // Best-first weighs both children, and which one it goes on with is its
+  // evaluation's business (it counts the redundant step the extension
+  // leaves as one more flaw until it is excised); the paper's strategy
+  // takes the extension first, and it succeeds.
+  if (GetParam() != "ipem") return;
+  EXPECT_NE(all.find("redundant-action -> excise"), std::string::npos) << all;
+  const bb::Plan& plan = scheduler.plan();
+  EXPECT_FALSE(plan.alive(make_l)) << plan.dump();
+  ASSERT_EQ(plan.ranges_consumed_by(use).size(), 1u);
+  EXPECT_EQ(plan.range(plan.ranges_consumed_by(use)[0]).producer, make_both);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothStrategies, ExtensionChoices, ::testing::Values("ipem", "best-first"),
                          [](const ::testing::TestParamInfo<std::string>& info) {
                            return info.param == "ipem" ? std::string("ipem")
                                                        : std::string("best_first");
