@@ -80,6 +80,8 @@ RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scen
     } else if (name == "--dot") {
       parsed.dot_dir = take();
       replayable = false;
+    } else if (name == "--world-timeout") {
+      parsed.world_timeout = parse_number(name, take(), 1e-3);
     } else if (name == "--world") {
       std::istringstream words(take());
       parsed.world_command.clear();
@@ -115,6 +117,8 @@ RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scen
   }
   if (parsed.interactive && !parsed.world_command.empty())
     throw UsageError("--interactive changes the simulated world; it cannot be used with --world");
+  if (parsed.world_timeout && parsed.world_command.empty())
+    throw UsageError("--world-timeout is for a world program; give one with --world");
   return parsed;
 }
 
@@ -141,6 +145,15 @@ std::optional<std::string> goal_unmet(const bb::PlanningTask& task, const sim::W
   };
   if (assign(0)) return std::nullopt;
   return unmet;
+}
+
+// How long the world program may stay silent: --world-timeout for its
+// hello and for every answer, else the effector's defaults.
+sim::ProcessEffectorOptions world_options(const RunArguments& parsed) {
+  sim::ProcessEffectorOptions options;
+  if (parsed.world_timeout)
+    options.hello_timeout = options.response_timeout = *parsed.world_timeout;
+  return options;
 }
 
 // The built-in scenario: the paper's Figure 1, next to the installed
@@ -237,7 +250,8 @@ int run_scenario(const RunArguments& parsed, const fs::path& scenario_path, Comm
     if (parsed.world_command.empty())
       simulator = std::make_unique<sim::Simulator>(*scenario.task, scenario.settings);
     else
-      process = std::make_unique<sim::ProcessEffector>(*scenario.task, parsed.world_command);
+      process = std::make_unique<sim::ProcessEffector>(*scenario.task, parsed.world_command,
+                                                       world_options(parsed));
     assembly = assemble(task, parsed.config, Purpose::kExecution);
   } catch (const std::invalid_argument& e) {
     io.err << scenario_path.string() << ": error: " << e.what() << "\n";
@@ -281,7 +295,10 @@ int run_scenario(const RunArguments& parsed, const fs::path& scenario_path, Comm
   options.on_event = [&](const scheduler::TraceEvent& event) {
     if (!parsed.quiet) io.out << readable(event) << "\n";
     const json line = trace_event(task, event);
-    if (trace_file.is_open()) trace_file << line.dump() << "\n";
+    // Flushed line by line: when the world stops answering, the trace says
+    // how far the run got while ipem waits, and a run killed from outside
+    // leaves every event before that.
+    if (trace_file.is_open()) trace_file << line.dump() << std::endl;
     if (events_out) events_out->push_back(line);
   };
   if (parsed.dot_dir)
@@ -343,6 +360,12 @@ int run_scenario(const RunArguments& parsed, const fs::path& scenario_path, Comm
     return kExitOk;
   }
   if (result.outcome == scheduler::ExecutionOutcome::kGoalsAchieved) return kExitOk;
+  if (result.outcome == scheduler::ExecutionOutcome::kWorldFailed) {
+    // Not bad input: the run started and the world ended it. The program is
+    // gone (ProcessEffector kills and reaps it, with its process group).
+    io.err << "ipem run: the world failed: " << result.message << "\n";
+    return kExitNotReached;
+  }
   if (result.outcome == scheduler::ExecutionOutcome::kStopped) {
     io.err << "ipem run: stopped: " << result.message << "\n";
     return kExitBadInput;
@@ -381,7 +404,10 @@ constexpr const char* kRunOptionsHelp =
     "  --world \"PROGRAM ARGS\"     the world is this program (e.g. bin/ipem-sim-world DOMAIN\n"
     "                             PROBLEM), over the line-JSON effector protocol\n"
     "                             (docs/effector-protocol.md); the scenario then gives only\n"
-    "                             the domain, problem, horizon and cycle time\n"
+    "                             the domain, problem, horizon and cycle time. A world that\n"
+    "                             exits, hangs or babbles ends the run (exit 1)\n"
+    "  --world-timeout T          seconds the world program may stay silent before an\n"
+    "                             answer (its hello included) before it counts as hung (10)\n"
     "  --realtime                 run the world against the wall clock\n"
     "  --speed X                  with --realtime: simulated time units per second (1)\n"
     "  --interactive              before every cycle, show the plan and take changes to\n"

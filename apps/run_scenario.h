@@ -40,6 +40,7 @@ struct RunArguments {
   bool quiet = false;
   // --world "PROGRAM ARGS...": an external world over the effector protocol.
   std::vector<std::string> world_command;
+  std::optional<double> world_timeout;  // --world-timeout, seconds
   // What the trace header records: every argument that decides the run.
   std::vector<std::string> replayable;
 };

@@ -116,9 +116,10 @@ ExecutionResult Executive::finish(ExecutionOutcome outcome, std::string message)
 }
 
 std::optional<ExecutionResult> Executive::check_limits() {
+  // The world's failure first: once it failed, whatever else went wrong
+  // (a start refused, no effector free) is its consequence.
+  if (auto failure = effector_->failure()) return finish(ExecutionOutcome::kWorldFailed, *failure);
   if (!stopped_message_.empty()) return finish(ExecutionOutcome::kStopped, stopped_message_);
-  if (auto failure = effector_->failure())
-    return finish(ExecutionOutcome::kStopped, "the effector failed: " + *failure);
   const Budget& budget = options_.budget;
   const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - wall_start_;
   if (budget.time && elapsed >= *budget.time) {
@@ -437,6 +438,7 @@ bool Executive::wait_for_world() {
 }
 
 void Executive::handle_commitment() {
+  if (effector_->failure()) return;  // the loop ends the run with it
   const PendingCommitment& pending = *scheduler_->pending_commitment();
   if (pending.record.flaw_class == kUnexecutedActionClass && effector_->free_effectors() == 0) {
     // Every effector is busy: the world moves first. If it cannot, the

@@ -100,7 +100,8 @@ std::string_view to_string(TraceEvent::Kind kind);  // "decision", "commitment",
 enum class ExecutionOutcome : std::uint8_t {
   kGoalsAchieved,  // the plan is down to BEGIN and END, END supported by the CWD
   kUnreachable,    // no plan from what is known of the world, or stuck
-  kStopped,        // a plugin or the effector failed
+  kStopped,        // a plugin failed
+  kWorldFailed,    // the effector failed (Effector::failure()): its world died, hung, babbled
   kHorizon,        // the simulated time ran past the horizon
   kBudget,         // a budget of the loop (wall time, cycles, memory) ran out
 };

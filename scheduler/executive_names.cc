@@ -52,6 +52,8 @@ std::string_view to_string(ExecutionOutcome outcome) {
       return "unreachable";
     case ExecutionOutcome::kStopped:
       return "stopped";
+    case ExecutionOutcome::kWorldFailed:
+      return "world failed";
     case ExecutionOutcome::kHorizon:
       return "horizon";
     case ExecutionOutcome::kBudget:

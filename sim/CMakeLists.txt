@@ -17,7 +17,7 @@ target_link_libraries(ipem_scenario PUBLIC ipem_sim ipem_pddl)
 
 # The process effector: any program speaking docs/effector-protocol.md is the
 # world; sim/world_process holds the reference one.
-add_library(ipem_sim_process STATIC process_effector.cc process_channel.cc)
+add_library(ipem_sim_process STATIC process_effector.cc process_channel.cc process_wire.cc)
 target_link_libraries(ipem_sim_process PUBLIC ipem_sim nlohmann_json::nlohmann_json
                       PRIVATE spdlog::spdlog)
 add_subdirectory(world_process)

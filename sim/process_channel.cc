@@ -136,7 +136,11 @@ ProcessChannel::ProcessChannel(std::vector<std::string> command, std::size_t max
   sigemptyset(&pipe_signal);
   sigaddset(&pipe_signal, SIGPIPE);
   posix_spawnattr_setsigdefault(&attributes, &pipe_signal);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  // A process group of its own (its id is the child's): kill() then ends
+  // whatever the program started too, a wrapper script's children included.
+  posix_spawnattr_setpgroup(&attributes, 0);
+  posix_spawnattr_setflags(&attributes,
+                           POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
   std::vector<char*> argv;
   for (std::string& argument : command_) argv.push_back(argument.data());
   argv.push_back(nullptr);
@@ -207,8 +211,15 @@ void ProcessChannel::close_input() { close_fd(to_child_); }
 
 std::optional<std::string> ProcessChannel::wait_for_exit(Deadline deadline) {
   while (pid_ > 0) {
-    int status = 0;
-    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+    // Seen ended but not yet reaped, the child keeps its id, so the group
+    // killed next is still its own; what it started may run there yet.
+    siginfo_t ended{};
+    if (waitid(P_PID, static_cast<id_t>(pid_), &ended, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+        ended.si_pid == pid_) {
+      ::kill(-pid_, SIGKILL);
+      int status = 0;
+      while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+      }
       pid_ = -1;
       return status_text(status);
     }
@@ -221,6 +232,9 @@ std::optional<std::string> ProcessChannel::wait_for_exit(Deadline deadline) {
 void ProcessChannel::kill() {
   close_fd(to_child_);
   if (pid_ > 0) {
+    // The whole group: the program and anything it started that stayed in
+    // it. The group outlives the program only while one of them lives.
+    ::kill(-pid_, SIGKILL);
     ::kill(pid_, SIGKILL);
     int status = 0;
     while (waitpid(pid_, &status, 0) < 0 && errno == EINTR) {

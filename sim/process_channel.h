@@ -8,7 +8,10 @@
 // What it owns: the child's process id until the child is reaped, both pipe
 // ends (non-blocking, close-on-exec, kept above stdin, stdout and stderr),
 // and the output read but not yet handed out as lines. The child's stderr is
-// left as the host's.
+// left as the host's. The child runs in a process group of its own, so that
+// ending it ends what it started too (a wrapper script's program, a helper
+// it forked); the price is that a terminal's Ctrl-C reaches only the host,
+// and a child that outlives a killed host ends when it sees its stdin close.
 //
 // How it reports trouble:
 // - Starting: the constructor throws std::runtime_error "cannot start
@@ -90,11 +93,12 @@ class ProcessChannel {
   // Closes the child's stdin, so that it sees EOF; idempotent.
   void close_input();
   // Reaps the child if it exits by `deadline` (checking every 2 ms, at least
-  // once) and says how it ended: "exited with status 3", "was killed by
-  // signal 9 (Killed)". None when it still runs at the deadline or has been
-  // reaped already.
+  // once), kills what is left of its process group, and says how it ended:
+  // "exited with status 3", "was killed by signal 9 (Killed)". None when it
+  // still runs at the deadline or has been reaped already.
   std::optional<std::string> wait_for_exit(Deadline deadline);
-  // Closes both pipes, kills the child with SIGKILL and reaps it; idempotent.
+  // Closes both pipes, kills the child and its process group with SIGKILL
+  // and reaps the child; idempotent.
   void kill();
 
  private:

@@ -1,12 +1,12 @@
 #include "sim/process_effector.h"
 
+#include "sim/process_wire.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
-#include <set>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -19,70 +19,19 @@ using json = nlohmann::json;
 
 namespace {
 
-constexpr int kProtocol = 1;
-
+using wire::get_next;
+using wire::get_string;
+using wire::get_time;
+using wire::get_unsigned;
+using wire::number;
+using wire::required;
 // Why a line of the program's output cannot be used; caught where the line
 // is read, turned into a warning, and the line skipped.
-struct Malformed : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using Malformed = wire::WireError;
 
-const std::set<std::string, std::less<>> kMessageTypes = {
-    "hello",   "started", "refused",  "cancelled", "added",
-    "deleted", "sensed",  "finished", "failed",    "now"};
+constexpr int kProtocol = 1;
 
 constexpr auto deadline_after = &ProcessChannel::deadline_after;
-
-std::string number(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-
-const json& required(const json& message, const char* name) {
-  auto found = message.find(name);
-  if (found == message.end()) throw Malformed(std::string("no \"") + name + "\" field");
-  return *found;
-}
-
-std::uint64_t get_unsigned(const json& message, const char* name) {
-  const json& value = required(message, name);
-  if (!value.is_number_unsigned()) {
-    throw Malformed(std::string("\"") + name + "\" is not a non-negative integer");
-  }
-  return value.get<std::uint64_t>();
-}
-
-Time get_time(const json& message, const char* name) {
-  const json& value = required(message, name);
-  if (!value.is_number() || !std::isfinite(value.get<double>())) {
-    throw Malformed(std::string("\"") + name + "\" is not a finite number");
-  }
-  return value.get<double>();
-}
-
-// "next": a time, or null for nothing pending; none when absent and allowed.
-std::optional<std::optional<Time>> get_next(const json& message, bool must_be_present,
-                                            Time not_before) {
-  auto found = message.find("next");
-  if (found == message.end()) {
-    if (must_be_present) throw Malformed("no \"next\" field");
-    return std::nullopt;
-  }
-  if (found->is_null()) return std::optional<Time>();
-  Time next = get_time(message, "next");
-  if (next < not_before) {
-    throw Malformed("\"next\" " + number(next) + " is before " + number(not_before));
-  }
-  return std::optional<Time>(next);
-}
-
-std::string get_string(const json& message, const char* name, std::string otherwise) {
-  auto found = message.find(name);
-  if (found == message.end() || found->is_null()) return otherwise;
-  if (!found->is_string()) throw Malformed(std::string("\"") + name + "\" is not a string");
-  return found->get<std::string>();
-}
 
 // Checked here rather than left to ProcessChannel so that the message names
 // the class the caller constructed.
@@ -99,16 +48,8 @@ ProcessEffector::ProcessEffector(const bb::PlanningTask& task, std::vector<std::
                                  ProcessEffectorOptions options)
     : task_(task),
       options_(options),
+      names_(task),
       channel_(nonempty(std::move(command)), options.max_line_bytes) {
-  for (bb::ObjectId i = 0; i < task_.problem.objects.size(); ++i) {
-    objects_.emplace(task_.problem.objects[i].name, i);
-  }
-  for (bb::PredicateId i = 0; i < task_.domain.predicates.size(); ++i) {
-    predicates_.emplace(task_.domain.predicates[i].name, i);
-  }
-  for (bb::ActionId i = 0; i < task_.domain.actions.size(); ++i) {
-    actions_.emplace(task_.domain.actions[i].name, i);
-  }
   // A handshake that throws leaves no child behind: channel_ is already
   // constructed, so its destructor kills and reaps the program.
   handshake();
@@ -149,16 +90,15 @@ void ProcessEffector::handshake() {
       const json& declared = (*hello)["timeouts"];
       if (!declared.is_object()) throw Malformed("\"timeouts\" is not an object");
       for (const auto& [name, value] : declared.items()) {
-        auto symbol = task_.domain.symbols.find(name);
-        auto action = symbol ? actions_.find(*symbol) : actions_.end();
-        if (action == actions_.end()) {
+        const std::optional<bb::ActionId> action = names_.action(name);
+        if (!action) {
           warn("hello: \"timeouts\" names unknown action \"" + name + "\"; ignored");
           continue;
         }
         if (!value.is_number() || !std::isfinite(value.get<double>())) {
           throw Malformed("the time-out of \"" + name + "\" is not a finite number");
         }
-        timeouts_[action->second] = value.get<double>();
+        timeouts_[*action] = value.get<double>();
       }
     }
     for (bb::ActionId i = 0; i < timeouts_.size(); ++i) {
@@ -335,7 +275,12 @@ std::vector<Observation> ProcessEffector::advance_until(Time until) {
     }
   }
   // The world failed part-way: what it reported stands, and the clock is
-  // where its last report left it.
+  // where its last report left it. Except after a flood: then the answer is
+  // the flood, and none of it is believed.
+  if (flooded_) {
+    observed.clear();
+    last_observed_ = now_;
+  }
   now_ = std::max(now_, last_observed_);
   return observed;
 }
@@ -364,7 +309,7 @@ Observation ProcessEffector::parse_observation(const json& message, Time until) 
         (*observation.execution == 0 || *observation.execution >= next_execution_)) {
       throw Malformed("execution " + std::to_string(*observation.execution) + " was never started");
     }
-    observation.fact = parse_fact(required(message, "fact"));
+    observation.fact = names_.fact(required(message, "fact"));
     return observation;
   }
   if (!observation.execution) throw Malformed("no \"execution\"");
@@ -381,7 +326,7 @@ Observation ProcessEffector::parse_observation(const json& message, Time until) 
                       std::to_string(schema.parameters.size()) + " arguments of (" +
                       task_.domain.symbols.name(schema.name) + ")");
     }
-    for (const json& arg : args) observation.bindings.push_back(parse_object(arg));
+    for (const json& arg : args) observation.bindings.push_back(names_.object(arg));
   } else {
     observation.kind =
         type == "finished" ? Observation::Kind::kFinished : Observation::Kind::kFailed;
@@ -390,43 +335,25 @@ Observation ProcessEffector::parse_observation(const json& message, Time until) 
   return observation;
 }
 
-bb::GroundAtom ProcessEffector::parse_fact(const json& fact) const {
-  if (!fact.is_array() || fact.empty() || !fact[0].is_string()) {
-    throw Malformed("\"fact\" is not an array [predicate, object...]");
-  }
-  const std::string& name = fact[0].get_ref<const std::string&>();
-  auto symbol = task_.domain.symbols.find(name);
-  auto predicate = symbol ? predicates_.find(*symbol) : predicates_.end();
-  if (predicate == predicates_.end()) throw Malformed("unknown predicate \"" + name + "\"");
-  bb::GroundAtom atom;
-  atom.predicate = predicate->second;
-  const std::size_t arity = task_.domain.predicates[atom.predicate].parameters.size();
-  if (fact.size() - 1 != arity) {
-    throw Malformed("(" + name + ") takes " + std::to_string(arity) + " arguments, not " +
-                    std::to_string(fact.size() - 1));
-  }
-  for (std::size_t i = 1; i < fact.size(); ++i) atom.args.push_back(parse_object(fact[i]));
-  return atom;
-}
-
-bb::ObjectId ProcessEffector::parse_object(const json& name) const {
-  if (!name.is_string()) throw Malformed("an object is not a name: " + name.dump());
-  auto symbol = task_.domain.symbols.find(name.get_ref<const std::string&>());
-  auto object = symbol ? objects_.find(*symbol) : objects_.end();
-  if (object == objects_.end()) {
-    throw Malformed("unknown object \"" + name.get<std::string>() + "\"");
-  }
-  return object->second;
+bool ProcessEffector::over_line_limit(const std::string& awaiting) {
+  if (++answer_lines_ <= options_.max_answer_lines) return false;
+  flooded_ = true;
+  fail("flooded its output: more than " + std::to_string(options_.max_answer_lines) +
+       " lines while waiting for " + awaiting);
+  return true;
 }
 
 std::optional<std::string> ProcessEffector::read_line(Deadline deadline,
                                                       const std::string& awaiting) {
+  awaiting_ = &awaiting;
   while (!failure_) {
     ProcessChannel::ReadResult read = channel_.read_line(deadline);
     switch (read.status) {
       case ProcessChannel::ReadStatus::kLine:
+        if (over_line_limit(awaiting)) break;
         return std::move(read.line);
       case ProcessChannel::ReadStatus::kOversized:
+        if (over_line_limit(awaiting)) break;
         warn("a line of " + std::to_string(read.oversized_bytes) + " bytes, over the limit of " +
              std::to_string(options_.max_line_bytes) + "; skipped");
         break;
@@ -453,7 +380,7 @@ std::optional<json> ProcessEffector::read_message(Deadline deadline, const std::
       warn("not a JSON object; skipped");
     } else if (!message.contains("type") || !message["type"].is_string()) {
       warn("no \"type\" string; skipped");
-    } else if (!kMessageTypes.contains(message["type"].get_ref<const std::string&>())) {
+    } else if (!wire::known_message_type(message["type"].get_ref<const std::string&>())) {
       warn("unknown type \"" + message["type"].get<std::string>() + "\"; skipped");
     } else {
       return message;
@@ -466,6 +393,7 @@ bool ProcessEffector::send(const nlohmann::ordered_json& message, const std::str
   if (failure_) return false;
   const std::string line = message.dump(-1, ' ', false, json::error_handler_t::replace);
   const int error = channel_.write_line(line, deadline_after(options_.response_timeout));
+  answer_lines_ = answer_unusable_ = 0;  // a new request, a new answer to count
   if (error == 0) return true;
   if (error == ETIMEDOUT) {
     fail("did not read " + what + " within " + number(options_.response_timeout) + " s");
@@ -486,8 +414,20 @@ std::string ProcessEffector::where() const {
 }
 
 void ProcessEffector::warn(const std::string& reason) {
-  warnings_.push_back(where() + ": " + reason);
-  if (auto logger = spdlog::get("ipem")) logger->warn("{}", warnings_.back());
+  // Kept and logged up to a bound, counted always: a program that babbles
+  // must not fill the memory or the log.
+  ++warning_count_;
+  const auto logger = spdlog::get("ipem");
+  if (warnings_.size() < options_.max_kept_warnings) {
+    warnings_.push_back(where() + ": " + reason);
+    if (logger) logger->warn("{}", warnings_.back());
+  } else if (warning_count_ == options_.max_kept_warnings + 1 && logger) {
+    logger->warn("{}: more warnings; they are counted, no longer shown", channel_.program());
+  }
+  if (++answer_unusable_ > options_.max_unusable_lines && !failure_)
+    fail("babbles: more than " + std::to_string(options_.max_unusable_lines) +
+         " unusable lines while waiting for " +
+         (awaiting_ ? *awaiting_ : std::string("its hello")));
 }
 
 void ProcessEffector::fail(const std::string& reason) {

@@ -19,17 +19,23 @@
 //   backwards, that is longer than `max_line_bytes`, or that is not expected
 //   now (an observation outside an advance, an answer to another request).
 //   The run goes on; each warning names the program, the line number of its
-//   output and the reason.
+//   output and the reason. Only the first `max_kept_warnings` are kept and
+//   logged; warning_count() counts them all.
 // - The failed state (failure() says why): after construction, the program
 //   exits, closes its stdout, or leaves a request unanswered for longer than
-//   `response_timeout`. The call in progress returns what it had already
-//   read (advance_until every observation received: nothing observed is
-//   lost); the program is killed and reaped at once; every later call
+//   `response_timeout`; or it babbles (more than `max_unusable_lines`
+//   skipped lines while one answer is awaited) or floods its output (more
+//   than `max_answer_lines` lines of any kind for one answer). The call in
+//   progress returns what it had already read (advance_until every
+//   observation received: nothing observed is lost), except after a flood,
+//   whose answer is dropped whole; the program is killed, with its process
+//   group (what it started goes too), and reaped at once; every later call
 //   answers at once without the program: start refuses with
 //   kNoFreeEffector, cancel returns false, advance_until returns nothing,
 //   free_effectors() is 0 and next_event_time() none.
-// No call ever blocks for longer than the time-outs, and a program that dies
-// while being written to never takes the host with it (no SIGPIPE death).
+// No call ever blocks for longer than the time-outs, no output the program
+// writes grows memory without bound, and a program that dies while being
+// written to never takes the host with it (no SIGPIPE death).
 //
 // Not thread-safe: one executive drives one effector.
 
@@ -46,6 +52,7 @@
 #include "blackboard/schema.h"
 #include "sim/effector.h"
 #include "sim/process_channel.h"
+#include "sim/process_wire.h"
 
 namespace ipem::sim {
 
@@ -61,6 +68,13 @@ struct ProcessEffectorOptions {
   // is killed; also how long a program whose output ended is given to exit,
   // so that the failure can say how it ended.
   double exit_grace = 1.0;
+  // While one answer is awaited: more unusable lines (each skipped with a
+  // warning) than this, and the program babbles; more lines of any kind
+  // than this, and it floods its output. Either way the effector fails.
+  std::size_t max_unusable_lines = 100;
+  std::size_t max_answer_lines = 100'000;
+  // Warnings kept in warnings() (and logged); later ones are only counted.
+  std::size_t max_kept_warnings = 1000;
 };
 
 class ProcessEffector : public Effector {
@@ -87,8 +101,10 @@ class ProcessEffector : public Effector {
   std::vector<Observation> advance_until(Time until) override;
   std::optional<std::string> failure() const override { return failure_; }
 
-  // Every line skipped so far, oldest first, each "PROGRAM: line N: reason".
+  // The first max_kept_warnings lines skipped, oldest first, each "PROGRAM:
+  // line N: reason"; warning_count() counts them all.
   const std::vector<std::string>& warnings() const { return warnings_; }
+  std::size_t warning_count() const { return warning_count_; }
   // The program's process id while it runs; -1 once it has been reaped.
   pid_t pid() const { return channel_.pid(); }
 
@@ -103,6 +119,9 @@ class ProcessEffector : public Effector {
   // it; none once failed (the output ended, the deadline passed), with
   // `awaiting` naming the request in the failure.
   std::optional<std::string> read_line(Deadline deadline, const std::string& awaiting);
+  // Counts a line of the current answer; fails the effector (a flood) and
+  // returns true past max_answer_lines.
+  bool over_line_limit(const std::string& awaiting);
   // The next line that is a JSON object with a known "type", skipping (with
   // a warning) every line that is not; none on failure. Skipped lines do not
   // extend the deadline, so a program that only babbles still times out.
@@ -110,10 +129,8 @@ class ProcessEffector : public Effector {
   // False, with the effector failed, when the program did not take it.
   bool send(const nlohmann::ordered_json& message, const std::string& what);
   void handshake();
-  // Each throws a Malformed (see the .cc) with the reason a line is unusable.
+  // Throws wire::WireError with the reason a line is unusable.
   Observation parse_observation(const nlohmann::json& message, Time until) const;
-  blackboard::GroundAtom parse_fact(const nlohmann::json& fact) const;
-  blackboard::ObjectId parse_object(const nlohmann::json& name) const;
   void unexpected(const std::string& type, const std::string& awaiting);
   void warn(const std::string& reason);
   void fail(const std::string& reason);
@@ -124,9 +141,17 @@ class ProcessEffector : public Effector {
 
   const blackboard::PlanningTask& task_;
   ProcessEffectorOptions options_;
+  wire::Names names_;       // names on the wire to ids
   ProcessChannel channel_;  // the program, its pipes and its unread output
   std::optional<std::string> failure_;
   std::vector<std::string> warnings_;
+  std::size_t warning_count_ = 0;
+  // The answer being read: its lines and unusable lines so far (reset by
+  // each request sent), what it answers, and whether it flooded.
+  std::size_t answer_lines_ = 0;
+  std::size_t answer_unusable_ = 0;
+  const std::string* awaiting_ = nullptr;
+  bool flooded_ = false;
 
   std::size_t effectors_ = 0;
   std::vector<Time> timeouts_;  // per ActionId
@@ -135,10 +160,6 @@ class ProcessEffector : public Effector {
   std::optional<Time> next_;
   ExecutionId next_execution_ = 1;  // every id below it was started
   std::map<ExecutionId, Running> running_;
-  // Names on the wire to ids: the symbol of an object, predicate or action.
-  std::map<blackboard::Symbol, blackboard::ObjectId> objects_;
-  std::map<blackboard::Symbol, blackboard::PredicateId> predicates_;
-  std::map<blackboard::Symbol, blackboard::ActionId> actions_;
 };
 
 }  // namespace ipem::sim

@@ -14,12 +14,16 @@ add_dependencies(plan_cli_tests ipem
 
 # `ipem run`, `ipem demo` and `ipem replay` end to end: the real binary
 # with every plugin an executive loads.
-ipem_add_test(run_cli_tests SOURCES run_cli_test.cc run_cli_errors_test.cc
+# run_world_failure_test.cc drives the test world that breaks the protocol
+# on purpose (tests/sim/misbehaving_world.cc).
+ipem_add_test(run_cli_tests SOURCES run_cli_test.cc run_cli_errors_test.cc run_world_failure_test.cc
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(run_cli_tests PRIVATE
   IPEM_THROWING_PLUGIN="$<TARGET_FILE:ipem_plugin_test_throwing>"
-  IPEM_SIM_WORLD="$<TARGET_FILE:ipem-sim-world>")
+  IPEM_SIM_WORLD="$<TARGET_FILE:ipem-sim-world>"
+  IPEM_MISBEHAVING_WORLD="$<TARGET_FILE:ipem-test-misbehaving-world>")
 add_dependencies(run_cli_tests ipem ipem_plugin_test_throwing ipem-sim-world
+  ipem-test-misbehaving-world
   ipem_plugin_reduce ipem_plugin_linearize ipem_plugin_expand
   ipem_plugin_ipem_strategy ipem_plugin_best_first
   ipem_plugin_excise_range ipem_plugin_extend_range ipem_plugin_excise_timed_out

@@ -13,7 +13,7 @@ ipem_add_test(scenario_tests
 add_executable(ipem-test-misbehaving-world misbehaving_world.cc)
 target_link_libraries(ipem-test-misbehaving-world PRIVATE ipem_sim_world ipem_pddl ipem_options)
 ipem_add_test(sim_process_tests
-  SOURCES process_effector_test.cc process_effector_failure_test.cc
+  SOURCES process_effector_test.cc process_effector_failure_test.cc process_effector_babble_test.cc
   LIBS ipem_sim_process ipem_pddl)
 target_compile_definitions(sim_process_tests PRIVATE
   IPEM_SIM_WORLD="$<TARGET_FILE:ipem-sim-world>"
