@@ -11,5 +11,5 @@ target_link_libraries(ipem_scheduler PUBLIC ipem_knowledge_sources TBB::tbb PRIV
 
 # The executive: the scheduler interleaved with execution on an Effector
 # (sim/effector.h) and monitoring of what the world does.
-add_library(ipem_executive STATIC executive.cc executive_names.cc)
+add_library(ipem_executive STATIC executive.cc executive_world.cc executive_names.cc)
 target_link_libraries(ipem_executive PUBLIC ipem_scheduler ipem_sim PRIVATE spdlog::spdlog)
