@@ -11,7 +11,7 @@ target_compile_definitions(scheduler_tests PRIVATE
 # execution_conflict_test.cc also runs the template strategy
 # (examples/templates/strategy, built in the tree).
 ipem_add_test(executive_tests
-  SOURCES executive_test.cc commitment_test.cc execution_conflict_test.cc
+  SOURCES executive_test.cc commitment_test.cc execution_conflict_test.cc paper_figures_test.cc
   LIBS ipem_executive ipem_scenario ipem_builtin_plugins ipem_plugin_fewest_fixes_first_static
        ipem_plugin_reduce_static ipem_plugin_linearize_static
        ipem_plugin_expand_static ipem_plugin_excise_range_static ipem_plugin_execute_static

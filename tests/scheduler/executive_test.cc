@@ -1,8 +1,8 @@
-// The executive end to end on the paper's two examples (Figure 1: the
-// mischievous baby and the bumped manipulator; Figure 2: dinner with Sandy)
-// and on small scenarios for each way a run can go: parallel effectors, a
-// hanging action caught by its time-out, an unreachable goal, the horizon
-// and the budgets, determinism.
+// The executive end to end on small scenarios for each way a run can go:
+// parallel effectors, a hanging action caught by its time-out, an
+// unreachable goal, a plan that can never start, the horizon and the
+// budgets, determinism. The paper's two examples are in
+// paper_figures_test.cc.
 
 #include "scheduler/executive.h"
 
@@ -19,6 +19,7 @@ namespace {
 
 namespace bb = ipem::blackboard;
 using testing::ExecutiveRun;
+using testing::expect_in_order;
 using testing::Expected;
 using testing::find_event;
 using testing::scenario_path;
@@ -27,109 +28,6 @@ using Kind = TraceEvent::Kind;
 sim::Scenario scenario_text(const std::string& text) {
   return sim::read_scenario_text(text, scenario_path("test.scenario"));
 }
-
-// Asserts that the events happen in this order (others may come between).
-void expect_in_order(const ExecutiveRun& run, const std::vector<Expected>& expected) {
-  std::size_t at = 0;
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    const std::size_t next = find_event(run.trace, at, expected[i]);
-    std::string fragments;
-    for (const std::string& f : expected[i].fragments) fragments += " '" + f + "'";
-    ASSERT_LE(next, run.trace.size())
-        << "expected event " << i << " (" << to_string(expected[i].kind) << fragments
-        << ") after event " << at << "; the trace:\n"
-        << run.dump();
-    at = next;
-  }
-}
-
-// Paper section 4, in the order the paper tells it.
-const std::vector<Expected> kFigureOneStory = {
-    // The baby moves d onto r1 before execution starts: the range that
-    // relied on (clear r1) is excised, then (clear r2) supports the move.
-    {Kind::kObserved, {"+(on d r1)", "exogenous"}},
-    {Kind::kCommitment, {"unsupported-range", "clear(r1)", "-> excise"}},
-    {Kind::kDecision, {"unsupported-precondition", "clear(", "-> prior"}},
-    // The baby moves a onto u2: two unsupported ranges, both excised.
-    {Kind::kObserved, {"+(on a u2)", "exogenous"}},
-    {Kind::kCommitment, {"unsupported-range", "-> excise"}},
-    {Kind::kCommitment, {"unsupported-range", "-> excise"}},
-    // (clear u2) by reduction parallel on the move of a, (a on u2) by prior.
-    {Kind::kDecision, {"clear(u2)", "-> parallel"}},
-    {Kind::kStarted, {"(move a u2 c)"}},
-    // Picking a up clears u2: the range is extended to BEGIN.
-    {Kind::kObserved, {"+(clear u2)", "by (move a u2 c)"}},
-    {Kind::kDecision, {"unextended-range", "clear(u2)", "-> extend"}},
-    // The manipulator bumps into d and r1; the move times out, is excised,
-    // and new reductions repair the plan.
-    {Kind::kObserved, {"+(on d c)", "by (move a u2 c)"}},
-    {Kind::kTimedOut, {"(move a u2 c)"}},
-    {Kind::kCommitment, {"timed-out-action", "move(a, u2, c)", "-> excise"}},
-    {Kind::kDecision, {"unsupported-precondition", "-> new"}},
-    {Kind::kDone, {"goals achieved"}},
-};
-
-class FigureOne : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(FigureOne, TheDecisionsHappenInThePapersOrderAndTheGoalsHold) {
-  ExecutiveRun run(sim::read_scenario(scenario_path("figure1.scenario")), GetParam());
-  const ExecutionResult& result = run.run();
-  ASSERT_EQ(result.outcome, ExecutionOutcome::kGoalsAchieved) << result.message << "\n"
-                                                              << run.dump();
-  expect_in_order(run, kFigureOneStory);
-  // The two excisions after the second move are those of the paper.
-  EXPECT_LE(find_event(run.trace, 0, {Kind::kCommitment, {"unsupported-range", "on(a, b)"}}),
-            run.trace.size());
-  EXPECT_LE(find_event(run.trace, 0, {Kind::kCommitment, {"unsupported-range", "clear(u2)"}}),
-            run.trace.size());
-  // The world agrees: a on c, and some u-block on some r-place.
-  const sim::World& world = run.simulator->world();
-  const auto atom = [&](std::string_view predicate, std::vector<std::string_view> args) {
-    const bb::Domain& domain = run.scenario.task->domain;
-    bb::GroundAtom out{0, {}};
-    for (bb::PredicateId p = 0; p < domain.predicates.size(); ++p)
-      if (domain.symbols.name(domain.predicates[p].name) == predicate) out.predicate = p;
-    for (std::string_view name : args)
-      for (bb::ObjectId o = 0; o < run.scenario.task->problem.objects.size(); ++o)
-        if (domain.symbols.name(run.scenario.task->problem.objects[o].name) == name)
-          out.args.push_back(o);
-    return out;
-  };
-  EXPECT_TRUE(world.holds(atom("on", {"a", "c"})));
-  EXPECT_TRUE(world.holds(atom("on", {"u2", "r1"})) || world.holds(atom("on", {"u2", "r2"})) ||
-              world.holds(atom("on", {"u2", "r3"})));
-  EXPECT_EQ(result.restarts, 0u) << "the plan is repaired, never made again";
-}
-
-INSTANTIATE_TEST_SUITE_P(BothStrategies, FigureOne, ::testing::Values("best-first", "ipem"));
-
-class FigureTwo : public ::testing::TestWithParam<std::string> {};
-
-// Paper section 5: the expansion of GET meal waits for ASK's answer.
-TEST_P(FigureTwo, AskIsExecutedBeforeGetIsExpandedWhichThenTakesFondue) {
-  ExecutiveRun run(sim::read_scenario(scenario_path("dinner.scenario")), GetParam());
-  const ExecutionResult& result = run.run();
-  ASSERT_EQ(result.outcome, ExecutionOutcome::kGoalsAchieved) << result.message << "\n"
-                                                              << run.dump();
-  expect_in_order(run, {
-                           {Kind::kCommitment, {"unexecuted-action", "ask(sandy"}},
-                           {Kind::kStarted, {"(ask sandy ?)"}},
-                           {Kind::kWaiting, {}},
-                           {Kind::kSensed, {"fondue"}},
-                           {Kind::kObserved, {"+(likes sandy fondue)"}},
-                           {Kind::kDecision, {"unextended-range", "likes(sandy", "-> extend"}},
-                           {Kind::kDecision, {"unexpanded-action", "get(", "-> method"}},
-                           {Kind::kStarted, {"(order-formal chalet fondue)"}},
-                           {Kind::kStarted, {"(dine sandy fondue)"}},
-                           {Kind::kDone, {"goals achieved"}},
-                       });
-  // No expansion of get was tried before the answer came.
-  const std::size_t sensed = find_event(run.trace, 0, {Kind::kSensed, {}});
-  const std::size_t expanded = find_event(run.trace, 0, {Kind::kDecision, {"get("}});
-  EXPECT_LT(sensed, expanded);
-}
-
-INSTANTIATE_TEST_SUITE_P(BothStrategies, FigureTwo, ::testing::Values("best-first", "ipem"));
 
 constexpr const char* kSussmanHeader = R"((define (scenario t)
   (:domain "../domains/blocks/domain.pddl")

@@ -2,6 +2,8 @@
 // Runs the Executive on a scenario with every shipped plugin linked
 // statically, recording the trace, for the executive tests.
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -31,6 +33,8 @@ struct ExecutiveRun {
   std::unique_ptr<Executive> executive;
   std::vector<TraceEvent> trace;
   ExecutionResult result;
+  // Told of every event with the plan as it is then, when set before run().
+  std::function<void(const TraceEvent&, const blackboard::Plan&)> watch;
 
   // `add_plugins`, when given, registers more plugins (a strategy of a
   // test's own) after the built-in ones.
@@ -51,7 +55,10 @@ struct ExecutiveRun {
     if (options.cycle_time == 0 && scenario.cycle_time) options.cycle_time = *scenario.cycle_time;
     if (!options.horizon) options.horizon = scenario.horizon;
     if (!options.budget.cycles) options.budget.cycles = 20000;
-    options.on_event = [this](const TraceEvent& event) { trace.push_back(event); };
+    options.on_event = [this](const TraceEvent& event) {
+      trace.push_back(event);
+      if (watch) watch(event, executive->plan());
+    };
     executive = std::make_unique<Executive>(task, std::move(sources),
                                             StrategyHandle{chosen, strategy, "test"}, *simulator,
                                             std::move(options));
@@ -91,6 +98,21 @@ inline std::size_t find_event(const std::vector<TraceEvent>& trace, std::size_t 
     if (all) return i + 1;
   }
   return trace.size() + 1;
+}
+
+// Asserts that the events happen in this order (others may come between).
+inline void expect_in_order(const ExecutiveRun& run, const std::vector<Expected>& expected) {
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const std::size_t next = find_event(run.trace, at, expected[i]);
+    std::string fragments;
+    for (const std::string& f : expected[i].fragments) fragments += " '" + f + "'";
+    ASSERT_LE(next, run.trace.size())
+        << "expected event " << i << " (" << to_string(expected[i].kind) << fragments
+        << ") after event " << at << "; the trace:\n"
+        << run.dump();
+    at = next;
+  }
 }
 
 }  // namespace ipem::scheduler::testing
