@@ -21,7 +21,10 @@
 // ones before it, so the cost is that of the last iteration times a small
 // factor, and the first plan found has at most the current bound of steps.
 //
-// Conflicts are the paper's: necessary codesignation (linearize's default).
+// Conflicts are the paper's: necessary codesignation, linearize's default
+// and execute's, so the two read them alike (common::kConflictReadingSettings)
+// and the strategy needs to set neither. The option `serendipity` turns on
+// extend-range's serendipitous case; each such extension can be declined.
 
 #include "knowledge_sources/plugin_api.h"
 
