@@ -41,6 +41,7 @@ struct RunArguments {
   bool quiet = false;
   // --world "PROGRAM ARGS...": an external world over the effector protocol.
   std::vector<std::string> world_command;
+  std::optional<double> world_timeout;  // --world-timeout, seconds
   // How the scenario's domain and problem are read (--strict).
   pddl::ReadOptions read_options;
   // What the trace header records: every argument that decides the run.

@@ -17,13 +17,20 @@
 // Steps of synthetic actions (names starting with "__", e.g. a method's
 // preconditions) are bookkeeping: they time out at once, no effector runs.
 //
+// Held tasks (Strategy::ready says no) make the executive wait for the
+// world only while something runs: only an execution can answer an Ivar.
+// With nothing running, the search works on them as planning does (a
+// strategy may hold what it merely postpones, such as a conflict that only
+// possibly codesignates) until a commitment or the world changes the plan.
+//
 // When the search below a commitment is exhausted, one of the paper's two
 // policies (3.4.1) applies: carry on backtracking past the commitment to
 // earlier choice points (depth-first strategies only; what the world did
 // since is posted again), or start afresh on a new plan for the same goals
-// from what is known of the world now. Either way a search exhausted with no
-// new observation since the last fresh start means the goals cannot be
-// reached.
+// from what is known of the world now. A flawless plan none of whose steps
+// can ever start, with nothing left to happen in the world, is such a dead
+// end too, and starts afresh. Either way a dead end with no new observation
+// since the last fresh start means the goals cannot be reached.
 //
 // Time is the effector's. With cycle_time > 0 every planning cycle costs
 // that much simulated time, so the world can change while the planner
@@ -93,7 +100,8 @@ std::string_view to_string(TraceEvent::Kind kind);  // "decision", "commitment",
 enum class ExecutionOutcome : std::uint8_t {
   kGoalsAchieved,  // the plan is down to BEGIN and END, END supported by the CWD
   kUnreachable,    // no plan from what is known of the world, or stuck
-  kStopped,        // a plugin or the effector failed
+  kStopped,        // a plugin failed
+  kWorldFailed,    // the effector failed (Effector::failure()): its world died, hung, babbled
   kHorizon,        // the simulated time ran past the horizon
   kBudget,         // a budget of the loop (wall time, cycles, memory) ran out
 };
@@ -170,6 +178,10 @@ class Executive {
   };
 
   void make_scheduler();
+  // The search below the last commitment or world change is at a dead end
+  // (`why`): starts afresh, or ends the run when that cannot help (no new
+  // observation since the last fresh start, or max_restarts reached).
+  std::optional<ExecutionResult> dead_end(const std::string& why);
   void restart();
   // A world change arrived: starts the repair's cycle budget unless one runs.
   void start_repair_clock();
@@ -179,6 +191,9 @@ class Executive {
   // Advances to the next thing due; false when nothing ever will be.
   bool wait_for_world();
   void handle_commitment();
+  // After a commitment or a world change: only held tasks make the
+  // scheduler wait again (holds_taken_ undone).
+  void wait_for_holds_again();
   void start_executions(std::size_t since_mark);
   bool goals_achieved() const;
   // The CWD made equal to what the executive believes the world to be, and
@@ -213,6 +228,9 @@ class Executive {
   // While a repair is under way: the cycle by which it must reach a
   // commitment (ExecutiveOptions::repair_cycles).
   std::optional<std::uint64_t> repair_deadline_;
+  // The scheduler was told to work on held tasks: it waited while nothing
+  // was running, so nothing could release them.
+  bool holds_taken_ = false;
 };
 
 }  // namespace ipem::scheduler
