@@ -6,6 +6,7 @@ add_library(ipem_blackboard STATIC
   codesignation.cc
   events.cc
   plan.cc
+  plan_changes.cc
   plan_decomposition.cc
   plan_dump.cc
   plan_events.cc

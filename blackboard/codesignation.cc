@@ -214,6 +214,27 @@ std::vector<VarId> Codesignation::separated_roots(VarId root) const {
   return roots;
 }
 
+void Codesignation::append_class_members(VarId v, std::vector<VarId>& out) const {
+  if (!valid(v)) return;
+  VarId member = v;
+  do {
+    out.push_back(member);
+    member = nodes_[member].next_member;
+  } while (member != v);
+}
+
+std::vector<VarId> Codesignation::separated_classes(VarId v) const {
+  if (!valid(v)) return {};
+  return separated_roots(find(v));
+}
+
+bool Codesignation::joined_classes(std::size_t from, std::size_t to) const {
+  to = std::min(to, trail_.size());
+  for (std::size_t i = from; i < to; ++i)
+    if (trail_[i].change == Change::kUnion) return true;
+  return false;
+}
+
 std::vector<ObjectId> Codesignation::domain(VarId v) const {
   if (!valid(v)) return {};
   const VarId root = find(v);

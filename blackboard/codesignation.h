@@ -143,6 +143,17 @@ class Codesignation {
   std::size_t mark() const { return trail_.size(); }
   void undo_to(std::size_t mark);
 
+  // What a change reaches, for incremental flaw detection
+  // (blackboard/plan_changes.h). Appends the members of v's class, v among
+  // them, in no particular order.
+  void append_class_members(VarId v, std::vector<VarId>& out) const;
+  // The roots of the classes linked to v's by an explicit non-codesignation,
+  // ascending.
+  std::vector<VarId> separated_classes(VarId v) const;
+  // Whether the mutations in trail positions [from, to) joined two classes
+  // (a codesignation of nodes that already codesignated joins nothing).
+  bool joined_classes(std::size_t from, std::size_t to) const;
+
  private:
   using SetId = ObjectSetTable::SetId;
   static constexpr ObjectId kNoConstant = std::numeric_limits<ObjectId>::max();

@@ -246,6 +246,26 @@ void OrderGraph::undo_to(std::size_t mark) {
   }
 }
 
+void OrderGraph::changes_since(std::size_t mark, std::vector<StepId>& ordered,
+                               std::vector<StepId>& unordered) const {
+  if (mark >= trail_.size()) return;
+  // The first logged old value of a word is its value at the mark; stable
+  // sorting by key keeps that one first among the word's entries.
+  std::vector<WordChange> changes(
+      word_log_.begin() + static_cast<std::ptrdiff_t>(trail_[mark].word_log_begin),
+      word_log_.end());
+  std::stable_sort(changes.begin(), changes.end(),
+                   [](const WordChange& a, const WordChange& b) { return a.key < b.key; });
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    if (i > 0 && changes[i].key == changes[i - 1].key) continue;
+    const auto direction = static_cast<Direction>(changes[i].key >> 63);
+    const auto node = static_cast<StepId>((changes[i].key >> 32) & 0x7fffffff);
+    const std::uint64_t now = row(direction, node)[changes[i].key & 0xffffffff];
+    if ((now & ~changes[i].old_value) != 0) ordered.push_back(node);
+    if ((changes[i].old_value & ~now) != 0) unordered.push_back(node);
+  }
+}
+
 bool OrderGraph::necessarily_before(StepId before, StepId after) const {
   const std::size_t nodes = alive_.size();
   if (before >= nodes || after >= nodes) return false;

@@ -76,6 +76,16 @@ class OrderGraph {
   std::size_t mark() const { return trail_.size(); }
   void undo_to(std::size_t mark);
 
+  // What the mutations since trail mark `mark` changed in the closure, net:
+  // appends to `ordered` every node now ordered with some node it was not
+  // ordered with at the mark (both ends of every such pair), and to
+  // `unordered` every node no longer ordered with one it was ordered with.
+  // Read from the trail's word log, so the cost is that of the changes, not
+  // of the graph; an added order that was already implied changes nothing.
+  // Either list may hold a node twice.
+  void changes_since(std::size_t mark, std::vector<StepId>& ordered,
+                     std::vector<StepId>& unordered) const;
+
  private:
   enum class Direction : std::uint8_t { kSuccessors = 0, kPredecessors = 1 };
   enum class Change : std::uint8_t { kAddNode, kAddEdge, kRemoveEdge, kRemoveNode };

@@ -18,6 +18,7 @@
 #include "blackboard/codesignation.h"
 #include "blackboard/events.h"
 #include "blackboard/ordering.h"
+#include "blackboard/plan_changes.h"
 #include "blackboard/plan_types.h"
 #include "blackboard/schema.h"
 
@@ -237,6 +238,12 @@ class Plan {
   void undo_to(std::size_t mark);
   SubscriptionId subscribe(EventMask kinds, Listener listener);
   bool unsubscribe(SubscriptionId id);
+  // What the events after `mark` (up to mark()) changed, for knowledge
+  // sources that detect again only where the plan changed (plan_changes.h;
+  // plan_changes.cc). The cost is that of the events and of the classes and
+  // closure rows they touched, not of the plan. Throws std::out_of_range for
+  // a mark in the future.
+  PlanChanges changes_since(std::size_t mark) const;
 
   // ---- text ----
   // Canonical, deterministic text of the whole state (see plan_dump.cc).
