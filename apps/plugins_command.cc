@@ -80,6 +80,7 @@ void print_knowledge_source(std::ostream& out, const ks::Registry& registry,
   const std::string triggers = blackboard::describe_event_mask(info.triggers);
   out << "  flaw class:  " << info.flaw_class << "\n"
       << "  triggers:    " << (triggers.empty() ? "(none)" : triggers) << "\n"
+      << "  detection:   " << ks::to_string(info.detection) << "\n"
       << "  fix kinds:   " << join(info.fix_kinds) << "\n";
   // What the source does on purpose (API v4); the conformance kit holds it
   // to exactly this.

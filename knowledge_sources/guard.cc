@@ -81,6 +81,19 @@ std::optional<PluginFailure> GuardedKnowledgeSource::detect(const blackboard::Pl
   return std::nullopt;
 }
 
+std::optional<PluginFailure> GuardedKnowledgeSource::affected_anchors(
+    const blackboard::Plan& plan, const blackboard::PlanChanges& changes,
+    std::span<const Flaw> cached, AnchorSet& anchors) const {
+  try {
+    source_->affected_anchors(plan, changes, cached, anchors);
+  } catch (...) {
+    std::string what = current_exception_message();
+    anchors.add_whole_plan();
+    return failure("affected_anchors", {}, std::move(what));
+  }
+  return std::nullopt;
+}
+
 FixesOutcome GuardedKnowledgeSource::fixes(const blackboard::Plan& plan, const Flaw& flaw) const {
   FixesOutcome outcome;
   try {

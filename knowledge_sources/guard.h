@@ -77,6 +77,11 @@ class GuardedKnowledgeSource {
   ApplyOutcome apply(blackboard::Plan& plan, const Flaw& flaw, const Fix& fix) const;
   // describe(), or a note saying how it failed; never throws.
   std::string describe(const blackboard::Plan& plan, const Flaw& flaw) const;
+  // affected_anchors(); on a failure `anchors` asks for the whole plan.
+  std::optional<PluginFailure> affected_anchors(const blackboard::Plan& plan,
+                                                const blackboard::PlanChanges& changes,
+                                                std::span<const Flaw> cached,
+                                                AnchorSet& anchors) const;
 
  private:
   PluginFailure failure(std::string_view call, std::string flaw, std::string what) const;

@@ -1,10 +1,14 @@
 #pragma once
-// The knowledge source interface of plugin API v4: one class of flaws of the
+// The knowledge source interface of plugin API v5: one class of flaws of the
 // paper's section 3 (unsupported precondition, unresolved conflict, ...) and
 // the fixes that remove them. Detecting flaws, building a flaw's fixes and
 // applying one are kept apart, as EUROPA splits flaw manager, handler and
 // decision: the scheduler detects in parallel, builds fixes lazily only for
 // the flaw its agenda picks, and applies one under a mark it can undo to.
+// As on a HEARSAY-II blackboard, the scheduler keeps each source's flaws
+// between cycles and wakes a source only on the events in its triggers;
+// one that declares DetectionScope::kAnchors is then asked again only at
+// the steps its affected_anchors names.
 
 #include <boost/config.hpp>
 
@@ -12,7 +16,9 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "blackboard/events.h"
@@ -20,6 +26,23 @@
 #include "knowledge_sources/options.h"
 
 namespace ipem::knowledge_sources {
+
+// How the scheduler detects a source's flaws again after events in its
+// triggers (API v5).
+//   kWholePlan  over every step, the safe default: nothing more is asked of
+//               the source.
+//   kAnchors    only at the steps KnowledgeSource::affected_anchors names,
+//               keeping the flaws it found at the other steps. The source
+//               promises that every flaw is anchored at step Flaw::key[0]:
+//               detect over [first, last) reports exactly the flaws with
+//               key[0] in it, in ascending order of key[0] (so a block's
+//               flaws are its steps' flaws one after the other).
+enum class DetectionScope : std::uint8_t { kWholePlan, kAnchors };
+
+// "whole-plan", "anchors".
+constexpr std::string_view to_string(DetectionScope scope) {
+  return scope == DetectionScope::kAnchors ? "anchors" : "whole-plan";
+}
 
 // What a knowledge source tells the host before any instance exists: the
 // listing of `ipem plugins`, the scheduler's triggering and the options its
@@ -29,8 +52,10 @@ struct KnowledgeSourceInfo {
   std::string version;      // of the knowledge source, e.g. "1.0"
   std::string description;  // one paragraph
   std::string flaw_class;   // e.g. "unsupported-precondition"
-  // Events that can create or remove its flaws: the scheduler re-runs
-  // detect only after one of these.
+  // Events that can create or remove its flaws: the scheduler keeps its
+  // flaws from one detection to the next and calls detect again only after
+  // one of these (an event of another kind must never change what detect
+  // reports; the conformance kit checks it, triggers-complete).
   blackboard::EventMask triggers = blackboard::kNoEvents;
   std::vector<OptionSpec> options;
   std::vector<std::string> fix_kinds;  // e.g. {"prior", "parallel", "new"}
@@ -42,6 +67,8 @@ struct KnowledgeSourceInfo {
   // ... and a fix that, applied, may leave its own flaw in the plan (it
   // only narrows the flaw, and a later fix finishes the work).
   bool fixes_may_keep_flaw = false;
+  // (API v5) Where detect runs again after a trigger, see DetectionScope.
+  DetectionScope detection = DetectionScope::kWholePlan;
 
   friend bool operator==(const KnowledgeSourceInfo&, const KnowledgeSourceInfo&) = default;
 };
@@ -75,6 +102,30 @@ struct StepRange {
   blackboard::StepId last = 0;
 };
 
+// The steps at which a knowledge source's flaws may have changed
+// (KnowledgeSource::affected_anchors), or the whole plan.
+class AnchorSet {
+ public:
+  void add(blackboard::StepId step) { steps_.push_back(step); }
+  void add(std::span<const blackboard::StepId> steps) {
+    steps_.insert(steps_.end(), steps.begin(), steps.end());
+  }
+  // Detect over every step again (e.g. for a change the source cannot
+  // place).
+  void add_whole_plan() { whole_plan_ = true; }
+  bool whole_plan() const { return whole_plan_; }
+  // As added: in any order, repeats and dead steps allowed.
+  std::span<const blackboard::StepId> steps() const { return steps_; }
+  void clear() {
+    steps_.clear();
+    whole_plan_ = false;
+  }
+
+ private:
+  std::vector<blackboard::StepId> steps_;
+  bool whole_plan_ = false;
+};
+
 class BOOST_SYMBOL_VISIBLE KnowledgeSource {
  public:
   virtual ~KnowledgeSource();
@@ -98,6 +149,22 @@ class BOOST_SYMBOL_VISIBLE KnowledgeSource {
 
   // One line naming the flaw, for traces and error messages.
   virtual std::string describe(const blackboard::Plan& plan, const Flaw& flaw) const = 0;
+
+  // (API v5; called only for info().detection == kAnchors, and only when
+  // some of the events are in info().triggers.) `cached` are the flaws
+  // detect reported over every step when the plan was as it was before
+  // `changes` (changes.events(), oldest first, led from there to `plan` as
+  // it is now). Adds to `anchors` every step at which detect now could
+  // report other flaws than `cached` holds for it: a flaw that may have
+  // gone (look it up in `cached`) and one that may have come (look for it
+  // in `plan`). More steps than needed only cost their detection; fewer
+  // are a bug that the conformance kit (anchors-complete) and the
+  // scheduler's verification mode (SchedulerOptions::verify_detection)
+  // report. Const and deterministic like detect; called on one thread.
+  // The default detects over the whole plan.
+  virtual void affected_anchors(const blackboard::Plan& plan,
+                                const blackboard::PlanChanges& changes,
+                                std::span<const Flaw> cached, AnchorSet& anchors) const;
 };
 
 // Makes one configured instance; the options were parsed against the info's

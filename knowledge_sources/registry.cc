@@ -57,6 +57,8 @@ void check_knowledge_source(const KnowledgeSourceInfo& info, bool has_factory) {
   if (info.fix_kinds.empty()) throw RegistrationError(what + " declares no fix kinds");
   if ((info.triggers & ~blackboard::kAllEvents) != 0)
     throw RegistrationError(what + " has triggers outside the known event kinds");
+  if (info.detection != DetectionScope::kWholePlan && info.detection != DetectionScope::kAnchors)
+    throw RegistrationError(what + " declares an unknown detection scope");
 }
 
 // How refusals name a plugin: "plugin 'a' (/x/a.so)", so both files show.

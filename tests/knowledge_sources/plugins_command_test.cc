@@ -49,6 +49,7 @@ TEST(PluginsCommand, ListsTheGoodPluginFromItsMetadata) {
       "\n"
       "  flaw class:  unexecuted-step\n"
       "  triggers:    StepAdded,StepRemoved,StepStateChanged\n"
+      "  detection:   whole-plan\n"
       "  fix kinds:   execute, time-out\n"
       "  options:\n"
       "    cost (double >= 0, default 1)\n"
