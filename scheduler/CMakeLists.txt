@@ -4,8 +4,10 @@ add_library(ipem_scheduler STATIC
   agenda.cc
   budget.cc
   flaw_detector.cc
+  incremental_detector.cc
   scheduler.cc
   scheduler_commitments.cc
+  scheduler_detection.cc
 )
 target_link_libraries(ipem_scheduler PUBLIC ipem_knowledge_sources TBB::tbb PRIVATE spdlog::spdlog)
 

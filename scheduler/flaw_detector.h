@@ -4,7 +4,8 @@
 // threads: the step ids are cut into fixed blocks, every (knowledge source,
 // block) pair writes its own slot, and the slots are concatenated in
 // (source, block) order. The same plan therefore always yields the same
-// flaw list, for --threads 1 or 2 or 64.
+// flaw list, for --threads 1 or 2 or 64. The incremental detector
+// (incremental_detector.h) runs its smaller jobs through the same arena.
 
 #include <cstddef>
 #include <optional>
@@ -25,6 +26,17 @@ struct DetectionResult {
   std::vector<knowledge_sources::PluginFailure> failures;
 };
 
+// One detect call: a source over a range of step ids.
+struct DetectionJob {
+  const knowledge_sources::GuardedKnowledgeSource* source = nullptr;
+  knowledge_sources::StepRange steps;
+};
+
+struct DetectionJobResult {
+  std::vector<knowledge_sources::Flaw> flaws;
+  std::optional<knowledge_sources::PluginFailure> failure;
+};
+
 class FlawDetector {
  public:
   // `threads` bounds the arena's concurrency (>= 1). `block_size` is the
@@ -33,10 +45,21 @@ class FlawDetector {
   explicit FlawDetector(int threads, std::size_t block_size = 32);
 
   int threads() const { return threads_; }
+  std::size_t block_size() const { return block_size_; }
 
   // Runs detect of every source in `sources` over all step ids of `plan`.
   DetectionResult detect(const blackboard::Plan& plan,
                          std::span<const knowledge_sources::GuardedKnowledgeSource* const> sources);
+
+  // The jobs of detect(): each source over each block of the plan's step
+  // ids, in merge order.
+  std::vector<DetectionJob> block_jobs(
+      const blackboard::Plan& plan,
+      std::span<const knowledge_sources::GuardedKnowledgeSource* const> sources) const;
+  // Runs `jobs`, in parallel when there are several threads and enough
+  // steps to share out; results[i] is jobs[i]'s, whatever the threads.
+  std::vector<DetectionJobResult> run(const blackboard::Plan& plan,
+                                      std::span<const DetectionJob> jobs);
 
  private:
   int threads_;

@@ -79,6 +79,7 @@ Scheduler::Scheduler(blackboard::Plan& plan, std::vector<GuardedKnowledgeSource>
     sources_by_index_[index] = &source;
     source_list_.push_back(&source);
   }
+  start_detection();
   std::string what;
   auto settings = call_strategy([&] { return strategy_.strategy->search_settings(); }, what);
   if (!settings) {
@@ -182,13 +183,6 @@ RunStatus Scheduler::run(const Budget& budget) {
   statistics_.time = time_before + elapsed();
   statistics_.peak_memory_bytes = peak_resident_bytes();
   return status;
-}
-
-std::unique_ptr<Agenda> Scheduler::detect() {
-  DetectionResult result = detector_.detect(*plan_, source_list_);
-  for (PluginFailure& failure : result.failures)
-    if (!handle(std::move(failure))) return nullptr;
-  return std::make_unique<Agenda>(*plan_, result.flaws, sources_by_index_);
 }
 
 const AgendaTask* Scheduler::choose(const Agenda& agenda, bool& chosen_ready) {

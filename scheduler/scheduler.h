@@ -38,6 +38,7 @@
 #include "scheduler/agenda.h"
 #include "scheduler/budget.h"
 #include "scheduler/flaw_detector.h"
+#include "scheduler/incremental_detector.h"
 
 namespace ipem::scheduler {
 
@@ -129,6 +130,19 @@ struct SchedulerOptions {
   bool wait_when_only_held = false;
   bool describe_decisions = false;
   bool backtrack_over_commitments = false;
+
+  // Detection driven by events (incremental_detector.h): every knowledge
+  // source's flaws are kept from cycle to cycle and detected again only
+  // after an event in its triggers, and only at the steps the events touch
+  // for a source that declares anchored detection. The result is the same
+  // as with it off (every source over every step on every cycle).
+  bool incremental_detection = true;
+  // Checks the above on every cycle: also detects over every step and
+  // compares; a difference throws std::logic_error naming the source, the
+  // flaws and the events since the last detection. Also switched on by the
+  // environment variable IPEM_VERIFY_DETECTION (any value but empty or 0),
+  // so that a whole test suite's runs are checked.
+  bool verify_detection = false;
 };
 
 // A commitment the scheduler stopped before (kCommitment).
@@ -233,7 +247,11 @@ class Scheduler {
   // Iterative deepening: the next iteration, with a larger step bound.
   RunStatus deepen();
 
+  // Detection (scheduler_detection.cc): incremental, full, or both
+  // compared.
+  void start_detection();
   std::unique_ptr<Agenda> detect();
+  DetectionResult detect_flaws();
   // The task to work on, or null after a failure that stops the run.
   const AgendaTask* choose(const Agenda& agenda, bool& ready);
   // pause_at_commitments: stops before `fixes` when the first is a
@@ -269,6 +287,8 @@ class Scheduler {
   knowledge_sources::SearchSettings settings_;
   SchedulerOptions options_;
   FlawDetector detector_;
+  std::unique_ptr<IncrementalDetector> incremental_;
+  bool verify_detection_ = false;
 
   RunStatus status_ = RunStatus::kRunning;
   std::string status_message_;

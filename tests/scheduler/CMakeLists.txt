@@ -28,3 +28,10 @@ ipem_add_test(executive_property_tests
 if(IPEM_SANITIZE)
   target_compile_definitions(executive_property_tests PRIVATE IPEM_TEST_SANITIZED=1)
 endif()
+
+# Detection driven by events: the incremental detector against full
+# detections on random walks, and the scheduler's verification mode on the
+# suite's planning and execution scenarios.
+ipem_add_test(detection_tests
+  SOURCES incremental_detector_test.cc verify_detection_test.cc
+  LIBS ipem_executive ipem_scheduler ipem_scenario ipem_sim ipem_pddl ipem_builtin_plugins)

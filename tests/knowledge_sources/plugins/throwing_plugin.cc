@@ -22,7 +22,7 @@ ks::KnowledgeSourceInfo throwing_info() {
       "the chosen call, returns false from apply, or offers fixes the host must refuse. A "
       "test knowledge source.",
       "test-misbehaviour",
-      bb::event_mask(bb::EventKind::kStepAdded),
+      bb::EventKind::kStepAdded | bb::EventKind::kStepRemoved,
       {ks::enum_option("throw-in", {"none", "detect", "fixes", "apply", "describe"}, "none",
                        "The call that throws."),
        ks::enum_option("exception", {"std", "other"}, "std",
