@@ -19,11 +19,13 @@ constexpr double kExciseCost = 0;
 
 class StepExcision final : public knowledge_sources::KnowledgeSource {
  public:
-  StepExcision(KnowledgeSourceInfo info, StepTest is_flaw, bool backtrackable, std::string label)
+  StepExcision(KnowledgeSourceInfo info, StepTest is_flaw, bool backtrackable, std::string label,
+               StepAnchors anchors)
       : info_(std::move(info)),
         is_flaw_(std::move(is_flaw)),
         backtrackable_(backtrackable),
-        label_(std::move(label)) {}
+        label_(std::move(label)),
+        anchors_(std::move(anchors)) {}
 
   const KnowledgeSourceInfo& info() const override { return info_; }
 
@@ -31,6 +33,15 @@ class StepExcision final : public knowledge_sources::KnowledgeSource {
     const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
     for (bb::StepId step = steps.first; step < last; ++step)
       if (is_flaw_(plan, step)) out.push_back(Flaw{0, {step, 0, 0, 0}});
+  }
+
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const Flaw> /*cached*/,
+                        knowledge_sources::AnchorSet& anchors) const override {
+    if (anchors_)
+      anchors_(plan, changes, anchors);
+    else
+      anchors.add_whole_plan();
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
@@ -59,6 +70,7 @@ class StepExcision final : public knowledge_sources::KnowledgeSource {
   StepTest is_flaw_;
   bool backtrackable_;
   std::string label_;
+  StepAnchors anchors_;
 };
 
 }  // namespace
@@ -66,9 +78,10 @@ class StepExcision final : public knowledge_sources::KnowledgeSource {
 std::unique_ptr<knowledge_sources::KnowledgeSource> make_step_excision(KnowledgeSourceInfo info,
                                                                        StepTest is_flaw,
                                                                        bool backtrackable,
-                                                                       std::string label) {
+                                                                       std::string label,
+                                                                       StepAnchors anchors) {
   return std::make_unique<StepExcision>(std::move(info), std::move(is_flaw), backtrackable,
-                                        std::move(label));
+                                        std::move(label), std::move(anchors));
 }
 
 }  // namespace ipem::plugins::common

@@ -19,10 +19,17 @@ namespace ipem::plugins::common {
 // plan.step_count(), dead steps included.
 using StepTest = std::function<bool(const blackboard::Plan& plan, blackboard::StepId step)>;
 
-// `info.fix_kinds` must be {"excise"}. `label` starts the description
-// ("timed-out action" -> "timed-out action s4 move(a, b, c)").
+// The steps whose test may have changed with `changes` (the source's
+// KnowledgeSource::affected_anchors; its flaws are anchored at their step).
+using StepAnchors =
+    std::function<void(const blackboard::Plan& plan, const blackboard::PlanChanges& changes,
+                       knowledge_sources::AnchorSet& anchors)>;
+
+// `info.fix_kinds` must be {"excise"}, and info.detection kAnchors when
+// `anchors` is given. `label` starts the description ("timed-out action"
+// -> "timed-out action s4 move(a, b, c)").
 std::unique_ptr<knowledge_sources::KnowledgeSource> make_step_excision(
     knowledge_sources::KnowledgeSourceInfo info, StepTest is_flaw, bool backtrackable,
-    std::string label);
+    std::string label, StepAnchors anchors = {});
 
 }  // namespace ipem::plugins::common

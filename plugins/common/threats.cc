@@ -64,4 +64,24 @@ bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignati
   return false;
 }
 
+ClobberIndex::ClobberIndex(const bb::Plan& plan) : by_key_(2 * plan.domain().predicates.size()) {
+  for (bb::StepId step = 0; step < plan.step_count(); ++step) {
+    if (!can_clobber(plan, step)) continue;
+    const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+    for (std::uint32_t e = 0; e < effects.size(); ++e) {
+      // A negative effect clobbers a positive literal, and the other way.
+      const std::size_t key = 2 * std::size_t{effects[e].predicate} + (effects[e].positive ? 0 : 1);
+      if (key < by_key_.size()) by_key_[key].emplace_back(step, e);
+    }
+  }
+}
+
+std::span<const std::pair<bb::StepId, std::uint32_t>> ClobberIndex::candidates(
+    const bb::PlanLiteral& protected_literal) const {
+  const std::size_t key =
+      2 * std::size_t{protected_literal.predicate} + (protected_literal.positive ? 1 : 0);
+  if (key >= by_key_.size()) return {};
+  return by_key_[key];
+}
+
 }  // namespace ipem::plugins::common

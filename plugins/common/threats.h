@@ -15,6 +15,9 @@
 // the CWD) the clobber is a positive effect p(...).
 
 #include <cstdint>
+#include <span>
+#include <utility>
+#include <vector>
 
 #include "blackboard/codesignation.h"
 #include "blackboard/plan.h"
@@ -44,5 +47,22 @@ bool threatens(const blackboard::Plan& plan, blackboard::StepId clobberer, std::
 // producer or consumer of the threatened range.
 bool involved_in_threat(const blackboard::Plan& plan, blackboard::StepId step,
                         ThreatCodesignation mode);
+
+// The effects that may clobber a literal, by its predicate and sign only:
+// for a protected literal p(...) the negative effects of p of every step
+// that can clobber, for not p(...) the positive ones. Built in one pass
+// over the plan, for knowledge sources that look for the threats on a few
+// ranges (their affected_anchors) without scanning every step per range.
+class ClobberIndex {
+ public:
+  explicit ClobberIndex(const blackboard::Plan& plan);
+  // (step, effect index) pairs, ascending.
+  std::span<const std::pair<blackboard::StepId, std::uint32_t>> candidates(
+      const blackboard::PlanLiteral& protected_literal) const;
+
+ private:
+  // 2 * predicate + 1 for the effects that clobber a positive literal.
+  std::vector<std::vector<std::pair<blackboard::StepId, std::uint32_t>>> by_key_;
+};
 
 }  // namespace ipem::plugins::common

@@ -37,6 +37,24 @@ class ExciseRange final : public KnowledgeSource {
     }
   }
 
+  // A range from BEGIN is unsupported when its CWD fact goes, or, closed
+  // world, when a fact equal to its atom comes and its arguments are bound
+  // to that fact's objects; the flaw is anchored at the range's consumer.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const Flaw> /*cached*/,
+                        knowledge_sources::AnchorSet& anchors) const override {
+    for (const std::span<const bb::RangeId> ranges :
+         {changes.added_ranges(), changes.removed_ranges()})
+      for (bb::RangeId r : ranges) anchors.add(plan.range(r).consumer);
+    for (bb::CwdFactId fact : changes.removed_facts())
+      for (bb::RangeId r : plan.ranges_from_cwd_fact(fact)) anchors.add(plan.range(r).consumer);
+    if (!changes.added_facts().empty())
+      for (bb::RangeId r : plan.ranges_produced_by(bb::kBeginStep))
+        if (plan.closed_world(r)) anchors.add(plan.range(r).consumer);
+    // A closed-world literal that became ground, or no longer is.
+    anchors.add(changes.regrouped_steps().ids());
+  }
+
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
     if (!excisable(plan, flaw.key[2])) return {};
     return {Fix{kExcise, {flaw.key[2]}, false, kExciseCost}};
@@ -77,10 +95,16 @@ KnowledgeSourceInfo excise_range_info() {
       "range and its bindings, a commitment that is never backtracked over, leaving the "
       "consumer's precondition to be supported anew.",
       std::string(common::kUnsupportedRange),
+      // A step added binds its arguments as it comes, and its own
+      // equalities may ground a closed-world range's literal.
       EventKind::kRangeAdded | EventKind::kRangeRemoved | EventKind::kCwdFactAdded |
-          EventKind::kCwdFactRemoved | EventKind::kBindingAdded | EventKind::kBindingsWithdrawn,
+          EventKind::kCwdFactRemoved | EventKind::kBindingAdded | EventKind::kBindingsWithdrawn |
+          EventKind::kStepAdded,
       {},
-      {"excise"}};
+      {"excise"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory excise_range_factory() {

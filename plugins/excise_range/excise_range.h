@@ -17,6 +17,12 @@
 //           going back over the excision would bring back a range on a fact
 //           that is no longer there (paper 3.4.1).
 // apply returns false when R is dead or supported again.
+//
+// Detection is anchored at the consumers of ranges added or removed, of
+// ranges from CWD facts removed, of closed-world ranges when a fact comes,
+// and at the steps whose arguments were regrouped (a closed-world literal
+// grounded). Its triggers include StepAdded: a step bound as it comes may
+// ground a literal.
 
 #include "knowledge_sources/plugin_api.h"
 

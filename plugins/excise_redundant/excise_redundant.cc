@@ -46,13 +46,26 @@ KnowledgeSourceInfo excise_redundant_info() {
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kRangeAdded |
           EventKind::kRangeRemoved | EventKind::kStepStateChanged | EventKind::kStepExpanded,
       {},
-      {"excise"}};
+      {"excise"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory excise_redundant_factory() {
   return [](const OptionValues&) {
-    return common::make_step_excision(excise_redundant_info(), &redundant,
-                                      /*backtrackable=*/true, "redundant action");
+    // The step's own record (an expansion gives its children a parent: they
+    // are among the steps it changed) and the ranges it produces.
+    return common::make_step_excision(excise_redundant_info(), &redundant, /*backtrackable=*/true,
+                                      "redundant action",
+                                      [](const bb::Plan& plan, const bb::PlanChanges& changes,
+                                         knowledge_sources::AnchorSet& anchors) {
+                                        anchors.add(changes.changed_steps().ids());
+                                        for (const std::span<const bb::RangeId> ranges :
+                                             {changes.added_ranges(), changes.removed_ranges()})
+                                          for (bb::RangeId r : ranges)
+                                            anchors.add(plan.range(r).producer);
+                                      });
   };
 }
 

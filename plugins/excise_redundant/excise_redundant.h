@@ -22,6 +22,8 @@
 //           and the bindings it owns; its producers may become redundant in
 //           turn. Fix::backtrackable = true: a planning decision.
 // apply returns false when the step is no longer redundant.
+// Detection is anchored at the steps changed themselves (an expansion's
+// children among them) and the producers of ranges added or removed.
 
 #include "knowledge_sources/plugin_api.h"
 

@@ -28,14 +28,21 @@ KnowledgeSourceInfo excise_timed_out_info() {
       std::string(common::kTimedOutAction),
       EventKind::kStepStateChanged | EventKind::kStepRemoved,
       {},
-      {"excise"}};
+      {"excise"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory excise_timed_out_factory() {
   // World-caused: the excision is a commitment (paper 3.4.1).
   return [](const OptionValues&) {
-    return common::make_step_excision(excise_timed_out_info(), &timed_out,
-                                      /*backtrackable=*/false, "timed-out action");
+    // A step's state is its own: only the steps changed themselves.
+    return common::make_step_excision(
+        excise_timed_out_info(), &timed_out, /*backtrackable=*/false, "timed-out action",
+        [](const bb::Plan&, const bb::PlanChanges& changes, knowledge_sources::AnchorSet& anchors) {
+          anchors.add(changes.changed_steps().ids());
+        });
   };
 }
 

@@ -14,6 +14,7 @@
 //           preconditions unless extend-range moved them to BEGIN first.
 //           Fix::backtrackable = false: the time-out happened in the world.
 // apply returns false when the step is dead or not timed out.
+// Detection is anchored at the steps changed themselves.
 
 #include "knowledge_sources/plugin_api.h"
 

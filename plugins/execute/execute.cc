@@ -12,6 +12,7 @@ namespace {
 
 namespace bb = ipem::blackboard;
 using common::ThreatCodesignation;
+using knowledge_sources::AnchorSet;
 using knowledge_sources::Fix;
 using knowledge_sources::Flaw;
 using knowledge_sources::KnowledgeSource;
@@ -45,6 +46,18 @@ bool supported_by_the_world(const bb::Plan& plan, bb::StepId step) {
   for (bb::RangeId r : plan.ranges_consumed_by(step)) {
     if (!plan.range_alive(r)) continue;
     if (plan.range(r).producer != bb::kBeginStep || plan.range_unsupported(r)) return false;
+    if (plan.range(r).precondition < covered.size()) covered[plan.range(r).precondition] = true;
+  }
+  return std::all_of(covered.begin(), covered.end(), [](bool c) { return c; });
+}
+
+// (b) without the support test: every precondition covered by a live range
+// from BEGIN.
+bool supported_from_begin(const bb::Plan& plan, bb::StepId step) {
+  std::vector<bool> covered(plan.preconditions(step).size(), false);
+  for (bb::RangeId r : plan.ranges_consumed_by(step)) {
+    if (!plan.range_alive(r)) continue;
+    if (plan.range(r).producer != bb::kBeginStep) return false;
     if (plan.range(r).precondition < covered.size()) covered[plan.range(r).precondition] = true;
   }
   return std::all_of(covered.begin(), covered.end(), [](bool c) { return c; });
@@ -88,6 +101,72 @@ class Execute final : public KnowledgeSource {
     const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
     for (bb::StepId step = steps.first; step < last; ++step)
       if (ready(plan, step)) out.push_back(Flaw{0, {step, 0, 0, 0}});
+  }
+
+  // Only a candidate can be ready: an unexecuted primitive step whose every
+  // precondition a live range from BEGIN supports. A candidate is detected
+  // again when the changes reach it: its own record, orders, arguments or
+  // ranges (touched_steps), a threat on one of its ranges by a step the
+  // changes touched, a range changed that one of its effects could clobber,
+  // or an executing step touched (they race).
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const Flaw> cached, AnchorSet& anchors) const override {
+    // An execution, a time-out or an excision changes what comes first for
+    // every step: rare, so the whole plan.
+    if ((changes.kinds() & (bb::EventKind::kStepStateChanged | bb::EventKind::kStepRemoved)) != 0) {
+      anchors.add_whole_plan();
+      return;
+    }
+    const bb::IdSet& touched = changes.touched_steps();
+    std::vector<bb::StepId> candidates;
+    for (const Flaw& flaw : cached) candidates.push_back(flaw.key[0]);
+    for (bb::StepId step = 0; step < plan.step_count(); ++step)
+      if (unexecuted_action(plan, step) && supported_from_begin(plan, step))
+        candidates.push_back(step);
+    for (bb::StepId step : touched.ids())
+      if (plan.alive(step) && plan.state(step) == bb::StepState::kExecuting) {
+        anchors.add(candidates);  // what races it may have changed for all
+        return;
+      }
+    // The (predicate, sign) keys of what touched steps may clobber, and of
+    // the literals of the ranges changed: added, removed, or whose consumer
+    // was rebound.
+    const std::size_t predicates = plan.domain().predicates.size();
+    std::vector<bool> clobbered_by_touched(2 * predicates, false);
+    const auto key = [&](const bb::PlanLiteral& literal, bool as_clobber) {
+      // An effect of one sign clobbers a literal of the other.
+      return 2 * std::size_t{literal.predicate} + ((literal.positive != as_clobber) ? 1 : 0);
+    };
+    for (bb::StepId step : touched.ids())
+      if (common::can_clobber(plan, step))
+        for (const bb::PlanLiteral& effect : plan.effects(step))
+          if (effect.predicate < predicates) clobbered_by_touched[key(effect, true)] = true;
+    std::vector<bool> changed_literals(2 * predicates, false);
+    const auto note_range = [&](bb::RangeId r) {
+      const bb::PlanLiteral literal = plan.consumed_literal(r);
+      if (literal.predicate < predicates) changed_literals[key(literal, false)] = true;
+    };
+    for (const std::span<const bb::RangeId> ranges :
+         {changes.added_ranges(), changes.removed_ranges()})
+      for (bb::RangeId r : ranges) note_range(r);
+    if (!changes.rebound_steps().empty())
+      for (bb::RangeId r = 0; r < plan.range_count(); ++r)
+        if (plan.range_alive(r) && changes.rebound_steps().contains(plan.range(r).consumer))
+          note_range(r);
+    for (bb::StepId step : candidates) {
+      bool reached = touched.contains(step);
+      for (const std::span<const bb::RangeId> ranges :
+           {plan.ranges_produced_by(step), plan.ranges_consumed_by(step)})
+        for (bb::RangeId r = 0; !reached && r < ranges.size(); ++r) {
+          const bb::PlanLiteral literal = plan.consumed_literal(ranges[r]);
+          reached = (literal.predicate < predicates && clobbered_by_touched[key(literal, false)]) ||
+                    changes.rebound_steps().contains(plan.range(ranges[r]).consumer);
+        }
+      if (!reached && common::can_clobber(plan, step))
+        for (const bb::PlanLiteral& effect : plan.effects(step))
+          if (effect.predicate < predicates && changed_literals[key(effect, true)]) reached = true;
+      if (reached) anchors.add(step);
+    }
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
@@ -136,10 +215,12 @@ class Execute final : public KnowledgeSource {
   }
 
  private:
-  // The cheap conditions first; the conflict test (d) scans the ranges.
+  // The cheap conditions first: (b) fails fast for most steps of a plan
+  // (some precondition from another step), (c) scans the steps, the
+  // conflict test (d) the ranges and steps.
   bool ready(const bb::Plan& plan, bb::StepId step) const {
-    return unexecuted_action(plan, step) && arguments_ground(plan, step) &&
-           after_executed_steps(plan, step) && supported_by_the_world(plan, step) &&
+    return unexecuted_action(plan, step) && supported_by_the_world(plan, step) &&
+           arguments_ground(plan, step) && after_executed_steps(plan, step) &&
            !races_an_executing_step(plan, step) && !common::involved_in_threat(plan, step, mode_);
   }
 
@@ -183,13 +264,18 @@ KnowledgeSourceInfo execute_info() {
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |
           EventKind::kCwdFactAdded | EventKind::kCwdFactRemoved | EventKind::kStepStateChanged |
-          EventKind::kStepExpanded,
+          EventKind::kStepExpanded |
+          // A settled Ivar is an argument the effector may need ground.
+          EventKind::kIvarSettled,
       {knowledge_sources::enum_option(
           "codesignation", {"necessary", "possible"}, "necessary",
           "Which conflicts keep a step from being executed: those whose atoms necessarily "
           "codesignate (the paper) or possibly do (TWEAK); set it as linearize's option of the "
           "same name.")},
-      {"execute"}};
+      {"execute"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory execute_factory() {

@@ -41,6 +41,14 @@
 //            Calling the effector is not this knowledge source's job: the
 //            executive does it when it commits the fix, with the ground
 //            action built from ground_arguments.
+//
+// Detection is anchored at the candidates, the unexecuted steps whose every
+// precondition a range from BEGIN supports (and the kept flaws), that the
+// changes reach: their own record, orders, arguments or ranges, a touched
+// step that could clobber one of their ranges, a range changed that one of
+// their effects could clobber, an executing step touched. An execution or
+// an excision detects over the whole plan. Triggers: every kind but
+// VariableAdded (a settled Ivar may make an argument ground).
 
 #include <optional>
 #include <vector>

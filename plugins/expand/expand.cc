@@ -66,6 +66,13 @@ class Expand final : public KnowledgeSource {
       if (unexpanded(plan, step)) out.push_back(Flaw{0, {step, 0, 0, 0}});
   }
 
+  // A compound's flaw is its own: only the steps changed themselves.
+  void affected_anchors(const bb::Plan& /*plan*/, const bb::PlanChanges& changes,
+                        std::span<const Flaw> /*cached*/,
+                        knowledge_sources::AnchorSet& anchors) const override {
+    anchors.add(changes.changed_steps().ids());
+  }
+
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
     const bb::StepId step = flaw.key[0];
     if (!unexpanded(plan, step)) return {};
@@ -187,7 +194,9 @@ KnowledgeSourceInfo expand_info() {
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kStepExpanded,
       {},
       {"method"},
-      /*may_report_dead_ends=*/true};
+      /*may_report_dead_ends=*/true,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory expand_factory() {

@@ -37,6 +37,8 @@
 // no range can attach to one (asserted). apply throws std::logic_error for
 // a method with a precondition when prepare_hierarchical_task was not run
 // on the task: that is a bug of the host, not a fix that does not apply.
+//
+// Detection is anchored at the steps changed themselves.
 
 #include "knowledge_sources/plugin_api.h"
 

@@ -13,6 +13,7 @@ namespace {
 
 namespace bb = ipem::blackboard;
 using common::ThreatCodesignation;
+using knowledge_sources::AnchorSet;
 using knowledge_sources::Fix;
 using knowledge_sources::Flaw;
 using knowledge_sources::KnowledgeSource;
@@ -65,6 +66,32 @@ class ExtendRange final : public KnowledgeSource {
       for (bb::RangeId r : plan.ranges_consumed_by(consumer))
         if (candidate(plan, r) && !replacements(plan, r, scratch).empty())
           out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, 0}});
+    }
+  }
+
+  // A flaw needs a candidate range (its producer executed, or, serendipity,
+  // a fact of its predicate the world added since it was made): only their
+  // consumers can have one now, only the cached ones can have lost theirs.
+  // Candidates are few (ranges from executed steps), so these are detected
+  // again after any trigger.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& /*changes*/,
+                        std::span<const Flaw> cached, AnchorSet& anchors) const override {
+    for (const Flaw& flaw : cached) anchors.add(flaw.key[0]);
+    // The newest live CWD slot of each predicate, for the serendipitous case.
+    std::vector<std::optional<bb::CwdFactId>> newest(plan.domain().predicates.size());
+    if (serendipitous_)
+      for (bb::CwdFactId f = 0; f < plan.cwd_slot_count(); ++f)
+        if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate < newest.size())
+          newest[plan.cwd_fact(f).predicate] = f;
+    for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
+      if (!candidate(plan, r)) continue;
+      if (plan.state(plan.range(r).producer) == bb::StepState::kUnexecuted) {
+        const bb::PlanLiteral literal = plan.consumed_literal(r);
+        if (!literal.positive || literal.predicate >= newest.size() || !newest[literal.predicate] ||
+            *newest[literal.predicate] < plan.cwd_horizon(r))
+          continue;  // replacements() has nothing for it
+      }
+      anchors.add(plan.range(r).consumer);
     }
   }
 
@@ -198,14 +225,19 @@ KnowledgeSourceInfo extend_range_info() {
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |
           EventKind::kCwdFactAdded | EventKind::kCwdFactRemoved | EventKind::kStepStateChanged |
-          EventKind::kStepExpanded,
+          EventKind::kStepExpanded |
+          // An Ivar may be bound to the fact's object once it is settled.
+          EventKind::kIvarSettled,
       {knowledge_sources::bool_option(
           "serendipitous", false,
           "Also extend ranges produced by unexecuted steps when the world has since added what "
           "they would produce (the paper's serendipitous case: longer ranges interact more). "
           "Positive preconditions only; facts already in the world when the range was made do "
           "not count.")},
-      {"extend"}};
+      {"extend"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory extend_range_factory() {

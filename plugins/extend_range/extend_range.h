@@ -48,6 +48,11 @@
 //           possibly codesignates with a negative L, the new range is
 //           refused, or it is threatened. Fix::backtrackable = true: a
 //           planning choice.
+//
+// Detection is anchored at the consumers of candidate ranges (producer
+// executed; or, serendipity, a live fact of the predicate at or above the
+// range's horizon) and of the kept flaws, after any trigger: candidates
+// are few. Triggers: every kind but VariableAdded.
 
 #include "knowledge_sources/plugin_api.h"
 

@@ -1,5 +1,6 @@
 #include "plugins/linearize/linearize.h"
 
+#include <algorithm>
 #include <sstream>
 
 #include "blackboard/plan_names.h"
@@ -9,6 +10,7 @@ namespace ipem::plugins::linearize {
 namespace {
 
 namespace bb = ipem::blackboard;
+using knowledge_sources::AnchorSet;
 using knowledge_sources::Fix;
 using knowledge_sources::Flaw;
 using knowledge_sources::KnowledgeSource;
@@ -33,12 +35,25 @@ class Linearize final : public KnowledgeSource {
     const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
     if (steps.first >= last) return;
     // The live ranges by protected predicate, ascending, so every clobber
-    // candidate meets only the ranges it could threaten.
-    std::vector<std::vector<bb::RangeId>> by_predicate(plan.domain().predicates.size());
+    // candidate meets only the ranges it could threaten; only for the
+    // predicates the block's effects have, so that a block of one step
+    // (detection at anchors) costs one pass over the ranges.
+    std::vector<bool> wanted(plan.domain().predicates.size(), false);
+    bool any = false;
+    for (bb::StepId step = steps.first; step < last; ++step)
+      if (common::can_clobber(plan, step))
+        for (const bb::PlanLiteral& effect : plan.effects(step))
+          if (effect.predicate < wanted.size()) {
+            wanted[effect.predicate] = true;
+            any = true;
+          }
+    if (!any) return;
+    std::vector<std::vector<bb::RangeId>> by_predicate(wanted.size());
     for (bb::RangeId r = 0; r < plan.range_count(); ++r)
       if (plan.range_alive(r)) {
         const bb::PredicateId predicate = plan.consumed_literal(r).predicate;
-        if (predicate < by_predicate.size()) by_predicate[predicate].push_back(r);
+        if (predicate < by_predicate.size() && wanted[predicate])
+          by_predicate[predicate].push_back(r);
       }
     for (bb::StepId step = steps.first; step < last; ++step) {
       if (!common::can_clobber(plan, step)) continue;
@@ -49,6 +64,54 @@ class Linearize final : public KnowledgeSource {
           if (threatens(plan, step, e, r)) out.push_back(Flaw{0, {step, e, r, 0}});
       }
     }
+  }
+
+  // A threat (A, e, R) depends on A itself (alive, primitive, not timed
+  // out), on A's orders to R's producer and consumer (a pair that gains an
+  // order has both ends in ordered_steps, one that loses it in
+  // unordered_steps), on the codesignation of A's effect with R's literal
+  // (classes regrouped under the narrow reading; any answer under the
+  // possible one) and on R being alive.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const Flaw> cached, AnchorSet& anchors) const override {
+    const bb::IdSet& bound = possible_ ? changes.rebound_nodes() : changes.regrouped_nodes();
+    // Detected again whole: steps changed themselves, steps that lost an
+    // order (a threat may come on any range they may now fall inside) and
+    // steps whose arguments were rebound.
+    anchors.add(changes.changed_steps().ids());
+    anchors.add(changes.unordered_steps().ids());
+    anchors.add((possible_ ? changes.rebound_steps() : changes.regrouped_steps()).ids());
+    const auto literal_bound = [&](bb::RangeId r) {
+      if (bound.empty()) return false;
+      for (bb::VarId node : plan.consumed_literal(r).args)
+        if (bound.contains(node)) return true;
+      return false;
+    };
+    const std::span<const bb::RangeId> removed = changes.removed_ranges();
+    // Threats that may have gone: from a step that gained an order (to the
+    // range's producer or consumer, perhaps), on a range removed, or on a
+    // literal rebound.
+    for (const Flaw& flaw : cached) {
+      const auto [clobberer, effect, range] = flaw_parts(flaw);
+      if (changes.ordered_steps().contains(clobberer) ||
+          std::binary_search(removed.begin(), removed.end(), range) || literal_bound(range))
+        anchors.add(clobberer);
+    }
+    // Threats that may have come: on a range added, or whose literal was
+    // rebound; every step that threatens it now.
+    std::vector<bb::RangeId> scan;
+    for (bb::RangeId r : changes.added_ranges())
+      if (plan.range_alive(r)) scan.push_back(r);
+    if (!bound.empty())
+      for (bb::RangeId r = 0; r < plan.range_count(); ++r)
+        if (plan.range_alive(r) && literal_bound(r)) scan.push_back(r);
+    if (scan.empty()) return;
+    std::sort(scan.begin(), scan.end());
+    scan.erase(std::unique(scan.begin(), scan.end()), scan.end());
+    const common::ClobberIndex index(plan);
+    for (bb::RangeId r : scan)
+      for (const auto& [step, effect] : index.candidates(plan.consumed_literal(r)))
+        if (threatens(plan, step, effect, r)) anchors.add(step);
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
@@ -152,13 +215,18 @@ KnowledgeSourceInfo linearize_info() {
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kOrderAdded |
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |
-          EventKind::kStepStateChanged | EventKind::kStepExpanded,
+          EventKind::kStepStateChanged | EventKind::kStepExpanded |
+          // An Ivar codesignates with no constant until it is settled: a
+          // possible clobber may appear then.
+          EventKind::kIvarSettled,
       {knowledge_sources::enum_option(
           "codesignation", {"necessary", "possible"}, "necessary",
           "When an effect's atom clobbers a protected literal: when they necessarily "
           "codesignate (the paper), or when they possibly do (TWEAK; adds the separate fix).")},
       {"promote", "demote", "separate"},
-      /*may_report_dead_ends=*/true};
+      /*may_report_dead_ends=*/true,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory linearize_factory() {

@@ -32,6 +32,13 @@
 // reading) is a dead end on purpose (may_report_dead_ends).
 // apply returns false when the threat is gone or the constraint cannot be
 // posted.
+//
+// Detection is anchored (DetectionScope::kAnchors): after a change it runs
+// again at the steps that changed themselves, lost an order or had an
+// argument rebound, at the clobberers of kept threats that gained an order
+// or lost their range or literal, and at the steps that threaten a range
+// added or one whose literal was rebound (common::ClobberIndex). Triggers:
+// steps, orders, bindings, ranges, states, expansions and settled Ivars.
 
 #include "knowledge_sources/plugin_api.h"
 

@@ -6,6 +6,7 @@
 #include "blackboard/plan_names.h"
 #include "plugins/common/flaw_classes.h"
 #include "plugins/common/literal_match.h"
+#include "plugins/common/task_effects.h"
 #include "plugins/reduce/closed_world.h"
 #include "plugins/reduce/reachability.h"
 
@@ -13,6 +14,7 @@ namespace ipem::plugins::reduce {
 namespace {
 
 namespace bb = ipem::blackboard;
+using knowledge_sources::AnchorSet;
 using knowledge_sources::Fix;
 using knowledge_sources::Flaw;
 using knowledge_sources::KnowledgeSource;
@@ -100,6 +102,51 @@ class Reduce final : public KnowledgeSource {
         if (fixes_may_grow && common::awaits_expansion(plan, flaw, /*any_compound=*/false))
           continue;
         out.push_back(flaw);
+      }
+    }
+  }
+
+  // A flaw is a precondition of a consumer (its own record) that no live
+  // range it consumes supports; without `new` fixes (an HTN problem) it is
+  // also held while a compound step that may produce it may come before
+  // its consumer, which depends on the compounds and their orders.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const Flaw> cached, AnchorSet& anchors) const override {
+    anchors.add(changes.changed_steps().ids());
+    for (const std::span<const bb::RangeId> ranges :
+         {changes.added_ranges(), changes.removed_ranges()})
+      for (bb::RangeId r : ranges) anchors.add(plan.range(r).consumer);
+    if (new_allowed(plan)) return;
+    bool compounds = false;
+    for (bb::StepId s = 0; s < plan.step_count() && !compounds; ++s)
+      compounds = plan.alive(s) && plan.kind(s) == bb::StepKind::kCompound;
+    // An order between a compound and a consumer has both in one of these.
+    if (compounds) {
+      anchors.add(changes.ordered_steps().ids());
+      anchors.add(changes.unordered_steps().ids());
+    }
+    std::shared_ptr<const common::TaskEffects> effects;
+    for (bb::StepId k : changes.changed_steps().ids()) {
+      if (plan.kind(k) != bb::StepKind::kCompound) continue;
+      if (!effects) effects = common::shared_task_effects(plan.task());
+      const auto produces = [&](bb::StepId consumer, std::uint32_t precondition) {
+        const bb::PlanLiteral& literal = plan.preconditions(consumer)[precondition];
+        return effects->may_produce(plan.schema(k), literal.predicate, literal.positive);
+      };
+      if (plan.alive(k)) {
+        // A compound added may hold a precondition from now on.
+        for (const Flaw& flaw : cached)
+          if (produces(flaw.key[0], flaw.key[1])) anchors.add(flaw.key[0]);
+        continue;
+      }
+      // A compound expanded or removed holds nothing any more.
+      for (bb::StepId consumer = 0; consumer < plan.step_count(); ++consumer) {
+        if (!is_consumer(plan, consumer)) continue;
+        for (std::uint32_t i = 0; i < plan.preconditions(consumer).size(); ++i)
+          if (!supported(plan, consumer, i) && produces(consumer, i)) {
+            anchors.add(consumer);
+            break;
+          }
       }
     }
   }
@@ -234,8 +281,13 @@ KnowledgeSourceInfo reduce_info() {
       "then ordered before it (parallel), or on a new step of any action with a matching "
       "effect (new).",
       "unsupported-precondition",
+      // Orders and expansions too: without `new` fixes a precondition is
+      // held while a compound step that may produce it may come before its
+      // consumer (common::awaits_expansion). No bindings: that test asks
+      // only about the literal's predicate and sign.
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kRangeAdded |
-          EventKind::kRangeRemoved | EventKind::kStepStateChanged,
+          EventKind::kRangeRemoved | EventKind::kStepStateChanged | EventKind::kOrderAdded |
+          EventKind::kOrderRemoved | EventKind::kStepExpanded,
       {knowledge_sources::bool_option(
            "prune-unreachable", true,
            "Leave out new steps of actions no instance of which is reachable from the initial "
@@ -245,7 +297,9 @@ KnowledgeSourceInfo reduce_info() {
            "Offer new steps also in problems with an initial task network, where a solution "
            "should hold only the actions its decomposition yields.")},
       {"prior", "parallel", "new"},
-      /*may_report_dead_ends=*/true};
+      /*may_report_dead_ends=*/true,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory reduce_factory() {

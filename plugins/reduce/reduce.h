@@ -39,6 +39,13 @@
 // A precondition no producer and no action can establish has no fix: a
 // dead end on purpose (KnowledgeSourceInfo::may_report_dead_ends).
 //
+// Detection is anchored: at the steps changed themselves and the consumers of
+// ranges added or removed; without `new` fixes also at the consumers whose
+// order to some step changed while a compound is live, at the kept flaws a
+// compound added may come to hold, and at the open preconditions a
+// compound expanded or removed held. Triggers: steps, ranges, states,
+// orders and expansions; no bindings (the hold asks only about predicates).
+//
 // Options: `prune-unreachable` (bool, true) leaves out `new` fixes of
 // actions no instance of which is reachable from the initial state when
 // deletes are ignored (reachability.h: computed by grounding, once per

@@ -44,7 +44,12 @@ TEST_F(ReduceSussman, InfoDeclaresTheFlawClassFixesAndOptions) {
   EXPECT_EQ(info.options[1].default_value, "false");
   EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kRangeRemoved));
   EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kStepAdded));
-  EXPECT_FALSE(bb::mask_contains(info.triggers, bb::EventKind::kOrderAdded));
+  // Orders and expansions decide which preconditions a compound step holds
+  // (no `new` fixes); its detect reads no bindings.
+  EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kOrderAdded));
+  EXPECT_TRUE(bb::mask_contains(info.triggers, bb::EventKind::kStepExpanded));
+  EXPECT_FALSE(bb::mask_contains(info.triggers, bb::EventKind::kBindingAdded));
+  EXPECT_EQ(info.detection, ks::DetectionScope::kAnchors);
 }
 
 TEST_F(ReduceSussman, TheInitialPlanLacksSupportForBothGoals) {
