@@ -5,6 +5,9 @@ add_library(ipem_conformance STATIC
   report.cc
   samples.cc
   knowledge_source_checks.cc
+  option_settings.cc
+  changes.cc
+  trigger_checks.cc
   strategy_checks.cc
   strategy_run_checks.cc
   conformance.cc

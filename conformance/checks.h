@@ -21,6 +21,9 @@ struct CheckOptions {
   // Thread counts the detect-threads check runs FlawDetector with; all must
   // give the same flaws.
   std::vector<int> threads = {1, 2};
+  // Block sizes it splits every sample plan's step ids into (a source that
+  // ignores the steps it is given reports flaws twice once split).
+  std::vector<std::size_t> block_sizes = {32, 3, 1};
   // Flaws per sample plan whose fixes are applied and undone (spread over
   // the list); every fix of such a flaw is tried, up to max_fixes_per_flaw.
   std::size_t max_flaws_per_sample = 32;
@@ -34,6 +37,10 @@ struct CheckOptions {
   // (option_settings): fewer flaws per sample plan, and fixes per flaw.
   std::size_t max_flaws_per_variant = 4;
   std::size_t max_fixes_per_variant = 4;
+  // Changes per sample plan the trigger checks make (changes.h), with the
+  // defaults and with each other option setting.
+  std::size_t max_changes_per_sample = 48;
+  std::size_t max_changes_per_variant = 12;
   // The strategy's planning runs, one per task and thread count: each ends
   // after run_cycles cycles or run_time of wall time, whichever comes first.
   // A run that overruns run_time by far fails, unless check_run_time is off

@@ -1,5 +1,6 @@
 #include "conformance/conformance.h"
 
+#include <algorithm>
 #include <system_error>
 #include <variant>
 
@@ -33,6 +34,9 @@ Kit::Kit(const Options& options) {
   check_options_.max_flaws_per_sample = options.max_flaws_per_sample;
   check_options_.large_plan_steps = options.large_plan_steps;
   check_options_.max_flaws_per_variant = options.max_flaws_per_variant;
+  check_options_.max_changes_per_sample = options.max_changes_per_sample;
+  check_options_.max_changes_per_variant =
+      std::min(options.max_changes_per_sample, check_options_.max_changes_per_variant);
   check_options_.run_cycles = options.run_cycles;
   if (options.run_time) {
     check_options_.run_time = *options.run_time;

@@ -36,6 +36,9 @@ struct Options {
   // Knowledge sources are also checked with each other legal setting of
   // each option (one at a time), on up to this many flaws per sample plan.
   std::size_t max_flaws_per_variant = 4;
+  // The trigger checks make up to this many changes to each sample plan
+  // (fewer with the other option settings).
+  std::size_t max_changes_per_sample = 48;
   // Each strategy plans every task (plans-tasks, run-deterministic), each
   // run ending after run_cycles cycles or run_time, whichever comes first.
   // Unset run_time: kDefaultRunTime, ten times that in sanitizer builds,

@@ -1,13 +1,12 @@
 // The checks of a knowledge source (checks.h): metadata, detect (const,
-// deterministic, the same for any thread count), fixes (present, keeping
-// the plan well-formed, removing their flaw, undone exactly), no escaping
-// exception, all of these again with each other legal option setting, and
-// the detect budget on a large plan.
+// deterministic, the same for any thread count and any split of the steps
+// into blocks), fixes (present, keeping the plan well-formed, removing
+// their flaw, undone exactly), no escaping exception, triggers and anchors
+// complete (trigger_checks.h), all of these again with each other legal
+// option setting, and the detect budget on a large plan.
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
-#include <cmath>
 #include <exception>
 #include <memory>
 #include <optional>
@@ -18,6 +17,7 @@
 
 #include "blackboard/well_formed.h"
 #include "conformance/checks.h"
+#include "conformance/trigger_checks.h"
 #include "knowledge_sources/guard.h"
 #include "scheduler/flaw_detector.h"
 
@@ -88,6 +88,8 @@ struct SampleChecks {
   CheckBuilder removes{"fixes-remove-flaw"};
   CheckBuilder undo{"undo-restores-plan"};
   CheckBuilder exceptions{"no-exceptions"};
+  CheckBuilder triggers{"triggers-complete"};
+  CheckBuilder anchors{"anchors-complete"};
 };
 
 // What one configuration of a source was checked on.
@@ -98,6 +100,7 @@ struct Tally {
   std::size_t dead_ends = 0;
   std::size_t applied = 0;
   std::size_t not_applicable = 0;
+  TriggerTally triggers;
 
   Tally& operator+=(const Tally& other) {
     flaws += other.flaws;
@@ -106,6 +109,7 @@ struct Tally {
     dead_ends += other.dead_ends;
     applied += other.applied;
     not_applicable += other.not_applicable;
+    triggers += other.triggers;
     return *this;
   }
 };
@@ -117,7 +121,7 @@ class SourceChecker {
  public:
   SourceChecker(const ks::GuardedKnowledgeSource& source, const SampleSet& samples,
                 const CheckOptions& options, SampleChecks& checks, std::string setting,
-                std::size_t max_flaws, std::size_t max_fixes)
+                std::size_t max_flaws, std::size_t max_fixes, std::size_t max_changes)
       : source_(source),
         info_(source.info()),
         samples_(samples),
@@ -125,7 +129,8 @@ class SourceChecker {
         checks_(checks),
         setting_(std::move(setting)),
         max_flaws_(max_flaws),
-        max_fixes_(max_fixes) {}
+        max_fixes_(max_fixes),
+        max_changes_(max_changes) {}
 
   Tally run() {
     for (std::size_t s = 0; s < samples_.samples().size(); ++s) {
@@ -171,33 +176,71 @@ class SourceChecker {
       if (!check_fixes(plan, first, first[i], before, on)) {
         plan = samples_.build(s);  // an undo left it changed
       }
+    check_triggers(source_, samples_, plan, on, max_changes_, checks_.triggers, checks_.anchors,
+                   tally_.triggers);
     return first.size();
   }
 
+  // FlawDetector with every thread count and block size: the same flaws as
+  // one call over all steps (each flaw reported by the one block holding
+  // its anchor), and the same list for every thread count; for a source
+  // that declares anchored detection, exactly that call's list, each
+  // block's flaws anchored at its steps (key[0]).
   void check_threads(const bb::Plan& plan, const std::vector<ks::Flaw>& whole,
                      const std::string& on) {
     const ks::GuardedKnowledgeSource* list[] = {&source_};
-    std::optional<std::vector<ks::Flaw>> reference;
-    for (int threads : options_.threads) {
-      scheduler::FlawDetector detector(threads);
-      scheduler::DetectionResult result = detector.detect(plan, list);
-      for (const ks::PluginFailure& failure : result.failures)
-        checks_.exceptions.fail(on + failure.message() + " (" + std::to_string(threads) +
-                                " threads)");
-      if (!result.failures.empty()) return;
-      if (!reference) {
-        reference = result.flaws;
-        if (sorted(result.flaws) != sorted(whole))
-          checks_.threads.fail(
-              on + "detect over blocks of 32 step ids and one call over all steps gave " +
-              "different flaws (" + std::to_string(result.flaws.size()) + " and " +
-              std::to_string(whole.size()) + "): each flaw must be anchored at one step");
-      } else if (result.flaws != *reference) {
-        checks_.threads.fail(on + "FlawDetector with " + std::to_string(threads) + " and with " +
-                             std::to_string(options_.threads.front()) +
-                             " threads gave different flaws (" +
-                             std::to_string(result.flaws.size()) + " and " +
-                             std::to_string(reference->size()) + ")");
+    const bool anchored = info_.detection == ks::DetectionScope::kAnchors;
+    for (std::size_t block : options_.block_sizes) {
+      std::optional<std::vector<ks::Flaw>> reference;
+      const std::string blocks =
+          "detect over blocks of " + std::to_string(block) + " step id" + (block == 1 ? "" : "s");
+      for (int threads : options_.threads) {
+        scheduler::FlawDetector detector(threads, block);
+        const std::vector<scheduler::DetectionJob> jobs = detector.block_jobs(plan, list);
+        std::vector<scheduler::DetectionJobResult> results = detector.run(plan, jobs);
+        std::vector<ks::Flaw> flaws;
+        for (std::size_t j = 0; j < results.size(); ++j) {
+          if (results[j].failure) {
+            checks_.exceptions.fail(on + results[j].failure->message() + " (" +
+                                    std::to_string(threads) + " threads)");
+            return;
+          }
+          for (const ks::Flaw& flaw : results[j].flaws) {
+            if (anchored &&
+                (flaw.key[0] < jobs[j].steps.first || flaw.key[0] >= jobs[j].steps.last)) {
+              checks_.threads.fail(
+                  on + blocks + ": the block [" + std::to_string(jobs[j].steps.first) + ", " +
+                  std::to_string(jobs[j].steps.last) + ") reported a flaw anchored at s" +
+                  std::to_string(flaw.key[0]) +
+                  ", but the source declares anchored detection (key[0] in its block)");
+              return;
+            }
+            flaws.push_back(flaw);
+          }
+        }
+        if (!reference) {
+          reference = flaws;
+          if (sorted(flaws) != sorted(whole)) {
+            checks_.threads.fail(
+                on + blocks + " and one call over all steps gave different flaws (" +
+                std::to_string(flaws.size()) + " and " + std::to_string(whole.size()) +
+                "): each flaw must be reported once, by the block holding its "
+                "anchor step, whatever the blocks");
+            return;
+          }
+          if (anchored && flaws != whole) {
+            checks_.threads.fail(on + blocks +
+                                 " gave the flaws of one call over all steps in another order, but "
+                                 "the source declares anchored detection (ascending key[0])");
+            return;
+          }
+        } else if (flaws != *reference) {
+          checks_.threads.fail(on + blocks + ": FlawDetector with " + std::to_string(threads) +
+                               " and with " + std::to_string(options_.threads.front()) +
+                               " threads gave different flaws (" + std::to_string(flaws.size()) +
+                               " and " + std::to_string(reference->size()) + ")");
+          return;
+        }
       }
     }
   }
@@ -279,6 +322,7 @@ class SourceChecker {
   std::string setting_;
   std::size_t max_flaws_;
   std::size_t max_fixes_;
+  std::size_t max_changes_;
   Tally tally_;
 };
 
@@ -304,8 +348,29 @@ void finish_sample_checks(SampleChecks& checks, const ks::KnowledgeSourceInfo& i
   checks.deterministic.set_detail("two calls compared on every plan" + also(std::nullopt));
   std::string counts;
   for (int t : options.threads) counts += (counts.empty() ? "" : ", ") + std::to_string(t);
-  checks.threads.set_detail("FlawDetector with " + counts +
-                            " threads, and one call over all steps" + also(std::nullopt));
+  std::string sizes;
+  for (std::size_t b : options.block_sizes)
+    sizes += (sizes.empty() ? "" : ", ") + std::to_string(b);
+  checks.threads.set_detail("FlawDetector with " + counts + " threads and blocks of " + sizes +
+                            " steps, and one call over all steps" +
+                            (info.detection == ks::DetectionScope::kAnchors
+                                 ? " (anchored: the same order, key[0] in the block)"
+                                 : "") +
+                            also(std::nullopt));
+  const TriggerTally& t = defaults.triggers;
+  checks.triggers.set_detail(
+      std::to_string(t.changes) + " changes of the plans, " + std::to_string(t.events) +
+      " events, " + std::to_string(t.outside) + " of them outside the triggers (" +
+      (info.triggers == bb::kNoEvents ? std::string("none")
+                                      : bb::describe_event_mask(info.triggers)) +
+      ")" + also(variants.triggers.changes, " changes"));
+  checks.anchors.set_detail(
+      info.detection == ks::DetectionScope::kAnchors
+          ? std::to_string(t.stretches) + " stretches of events after " +
+                std::to_string(t.changes) +
+                " changes, the anchors named against the flaws that changed" +
+                also(variants.triggers.stretches, " stretches")
+          : "skipped: detected over the whole plan after any trigger (detection whole-plan)");
   checks.has_fixes.set_detail(
       defaults.with_flaws + variants.with_flaws == 0
           ? "no flaw on any plan: nothing to check" + also(std::nullopt)
@@ -324,9 +389,9 @@ void finish_sample_checks(SampleChecks& checks, const ks::KnowledgeSourceInfo& i
                          also(variants.applied + variants.not_applicable));
   checks.exceptions.set_detail("detect, fixes, apply and describe through the host's guard" +
                                also(std::nullopt));
-  for (CheckBuilder* check :
-       {&checks.detect_const, &checks.deterministic, &checks.threads, &checks.has_fixes,
-        &checks.well_formed, &checks.removes, &checks.undo, &checks.exceptions})
+  for (CheckBuilder* check : {&checks.detect_const, &checks.deterministic, &checks.threads,
+                              &checks.has_fixes, &checks.well_formed, &checks.removes, &checks.undo,
+                              &checks.exceptions, &checks.triggers, &checks.anchors})
     report.checks.push_back(check->take());
 }
 
@@ -361,64 +426,6 @@ CheckResult check_budget(const ks::GuardedKnowledgeSource& source, const SampleS
 
 }  // namespace
 
-std::vector<std::string> option_settings(const ks::OptionSpec& spec) {
-  constexpr double kLimit = 1'000'000;
-  constexpr double kUnbounded = 1'000;
-  std::vector<std::string> values;
-  ks::OptionValues defaults;
-  try {
-    defaults = ks::OptionValues::parse("option", std::span(&spec, 1), {});
-  } catch (const std::exception&) {
-    return {};  // a bad default fails metadata
-  }
-  // An end of the declared range, kept within kLimit and within the range.
-  const auto end = [&](std::optional<double> bound, double fallback) {
-    double v = std::clamp(bound.value_or(fallback), -kLimit, kLimit);
-    if (spec.minimum) v = std::max(v, *spec.minimum);
-    if (spec.maximum) v = std::min(v, *spec.maximum);
-    return v;
-  };
-  switch (spec.type) {
-    case ks::OptionType::kEnum:
-      for (const std::string& choice : spec.choices)
-        if (choice != defaults.get_string(spec.name)) values.push_back(choice);
-      break;
-    case ks::OptionType::kBool:
-      values.emplace_back(defaults.get_bool(spec.name) ? "false" : "true");
-      break;
-    case ks::OptionType::kInt: {
-      const double d = static_cast<double>(defaults.get_int(spec.name));
-      for (double v : {std::ceil(end(spec.minimum, d - kUnbounded)),
-                       std::floor(end(spec.maximum, d + kUnbounded))})
-        if (v != d) values.push_back(std::to_string(static_cast<long long>(v)));
-      break;
-    }
-    case ks::OptionType::kDouble: {
-      const double d = defaults.get_double(spec.name);
-      for (double v : {end(spec.minimum, d - kUnbounded), end(spec.maximum, d + kUnbounded)}) {
-        if (v == d) continue;
-        char text[32];
-        const auto written = std::to_chars(text, text + sizeof text, v);
-        values.emplace_back(text, written.ptr);
-      }
-      break;
-    }
-    case ks::OptionType::kString:
-      break;
-  }
-  std::vector<std::string> settings;
-  for (const std::string& value : values) {
-    const std::string setting = spec.name + "=" + value;
-    if (std::find(settings.begin(), settings.end(), setting) != settings.end()) continue;
-    try {  // only legal values
-      ks::OptionValues::parse("option", std::span(&spec, 1), std::span(&setting, 1));
-      settings.push_back(setting);
-    } catch (const std::exception&) {
-    }
-  }
-  return settings;
-}
-
 ComponentReport check_knowledge_source(const ks::Registry& registry, std::uint32_t index,
                                        const SampleSet& samples, const CheckOptions& options) {
   const ks::KnowledgeSourceEntry& entry = registry.knowledge_sources()[index];
@@ -439,9 +446,10 @@ ComponentReport check_knowledge_source(const ks::Registry& registry, std::uint32
   const std::string plugin = registry.plugin_of(entry).name;
   const ks::GuardedKnowledgeSource source(instance, plugin, index);
   SampleChecks checks;
-  const Tally defaults = SourceChecker(source, samples, options, checks, "",
-                                       options.max_flaws_per_sample, options.max_fixes_per_flaw)
-                             .run();
+  const Tally defaults =
+      SourceChecker(source, samples, options, checks, "", options.max_flaws_per_sample,
+                    options.max_fixes_per_flaw, options.max_changes_per_sample)
+          .run();
 
   // Each other legal setting, one option at a time, the rest defaults.
   CheckBuilder accepted("options-accepted");
@@ -466,9 +474,10 @@ ComponentReport check_knowledge_source(const ks::Registry& registry, std::uint32
       }
       tried.push_back(setting);
       const ks::GuardedKnowledgeSource guarded(variant, plugin, index);
-      variants += SourceChecker(guarded, samples, options, checks, setting,
-                                options.max_flaws_per_variant, options.max_fixes_per_variant)
-                      .run();
+      variants +=
+          SourceChecker(guarded, samples, options, checks, setting, options.max_flaws_per_variant,
+                        options.max_fixes_per_variant, options.max_changes_per_variant)
+              .run();
     }
   }
   std::string listed;

@@ -89,6 +89,11 @@ class SampleSet {
   std::size_t task_count() const { return tasks_.size(); }
   const blackboard::PlanningTask& task(std::size_t index) const { return *tasks_.at(index); }
   const knowledge_sources::Registry& builtin_registry() const { return *registry_; }
+  // Its knowledge sources, guarded, in registry order (the trigger checks
+  // apply their fixes as changes to a plan).
+  const std::vector<knowledge_sources::GuardedKnowledgeSource>& builtin_sources() const {
+    return sources_;
+  }
   // Sample `index`'s plan, rebuilt from its recipe.
   blackboard::Plan build(std::size_t index) const;
   // A plan of about `steps` steps over sample `index`'s task, by a

@@ -32,12 +32,20 @@ enum class Fault {
   kSlowDetect,         // detect sleeps on large plans
   kNone,               // conformant; its factory refuses strict=true, a legal value
   kCostZeroKeepsFlaw,  // with cost=0 (legal, not the default) apply changes nothing
+  kMissingTrigger,     // one flaw per range, but RangeRemoved is not in its triggers
+  kIgnoresRange,       // detect reports every step's flaws whatever steps it is given
+  kWrongAnchors,       // anchored, one flaw per range, but names only the steps changed
 };
 
+// What makes or unmakes the flaw of a live step (or of a range): steps
+// coming and going (an expanded compound goes too), ranges.
+constexpr bb::EventMask kStepAndRangeEvents =
+    bb::EventKind::kStepAdded | bb::EventKind::kStepRemoved | bb::EventKind::kStepExpanded |
+    bb::EventKind::kRangeAdded | bb::EventKind::kRangeRemoved;
+
 ks::KnowledgeSourceInfo info_of(const std::string& name, const std::string& description) {
-  return ks::KnowledgeSourceInfo{
-      name, "0.1",  description, "broken-" + name, bb::event_mask(bb::EventKind::kStepAdded),
-      {},   {"fix"}};
+  return ks::KnowledgeSourceInfo{name, "0.1",  description, "broken-" + name, kStepAndRangeEvents,
+                                 {},   {"fix"}};
 }
 
 class Broken final : public ks::KnowledgeSource {
@@ -55,9 +63,13 @@ class Broken final : public ks::KnowledgeSource {
       throw std::runtime_error("detect fails on plans with an even number of steps");
     if (fault_ == Fault::kSlowDetect && plan.step_count() >= 500)
       std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    for (bb::StepId step = steps.first; step < steps.last && step < plan.step_count(); ++step) {
+    const bool ignore_range = fault_ == Fault::kIgnoresRange;
+    for (bb::StepId step = ignore_range ? 0 : steps.first;
+         step < (ignore_range ? plan.step_count() : steps.last) && step < plan.step_count();
+         ++step) {
       if (!plan.alive(step)) continue;
-      if (fault_ == Fault::kIllFormed) {
+      if (fault_ == Fault::kIllFormed || fault_ == Fault::kMissingTrigger ||
+          fault_ == Fault::kWrongAnchors) {
         for (bb::RangeId range : plan.ranges_consumed_by(step))
           if (plan.range_alive(range)) out.push_back(ks::Flaw{0, {step, range, 0, 0}});
         continue;
@@ -100,6 +112,17 @@ class Broken final : public ks::KnowledgeSource {
     return "broken flaw at " + plan.step_name(flaw.key[0]);
   }
 
+  // kWrongAnchors: the steps changed themselves, but not the consumers of
+  // the ranges added or removed.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const ks::Flaw> cached, ks::AnchorSet& anchors) const override {
+    if (fault_ != Fault::kWrongAnchors) {
+      ks::KnowledgeSource::affected_anchors(plan, changes, cached, anchors);
+      return;
+    }
+    anchors.add(changes.changed_steps().ids());
+  }
+
  private:
   ks::KnowledgeSourceInfo info_;
   Fault fault_;
@@ -111,6 +134,9 @@ void add_source(ks::Registrar& registrar, const std::string& name, Fault fault,
                 const std::string& description, bool keeps_flaw = false) {
   ks::KnowledgeSourceInfo info = info_of(name, description);
   info.fixes_may_keep_flaw = keeps_flaw;
+  if (fault == Fault::kMissingTrigger)
+    info.triggers &= ~bb::event_mask(bb::EventKind::kRangeRemoved);
+  if (fault == Fault::kWrongAnchors) info.detection = ks::DetectionScope::kAnchors;
   registrar.add_knowledge_source(info, [info, fault](const ks::OptionValues&) {
     return std::make_unique<Broken>(info, fault);
   });
@@ -219,6 +245,12 @@ void register_broken(ks::Registrar& registrar) {
              "Its fix takes back an event from before its mark.");
   add_source(registrar, "throwing", Fault::kThrows, "detect, fixes and apply throw.");
   add_source(registrar, "slow-detect", Fault::kSlowDetect, "detect sleeps on large plans.");
+  add_source(registrar, "missing-trigger", Fault::kMissingTrigger,
+             "One flaw per range; RangeRemoved is left out of its triggers.");
+  add_source(registrar, "ignores-range", Fault::kIgnoresRange,
+             "detect reports every step, whatever steps it is given.");
+  add_source(registrar, "wrong-anchors", Fault::kWrongAnchors,
+             "Anchored, one flaw per range; affected_anchors names only the steps changed.");
   add_strategy(registrar, "not-strict-weak", Misrule::kNotStrictWeak, "prefer is <=.");
   add_strategy(registrar, "unknown-class-throws", Misrule::kUnknownThrows,
                "Throws on flaw classes it does not know.");

@@ -63,6 +63,11 @@ INSTANTIATE_TEST_SUITE_P(
         Expected{"keeps-flaw", "fixes-remove-flaw", "leaves that flaw in the plan"},
         Expected{"not-undoable", "undo-restores-plan", "cannot be undone"},
         Expected{"throwing", "no-exceptions", "knowledge source 'throwing'"},
+        Expected{"missing-trigger", "triggers-complete",
+                 "a RangeRemoved event, not in its triggers, changed its flaws"},
+        Expected{"ignores-range", "detect-threads",
+                 "and one call over all steps gave different flaws"},
+        Expected{"wrong-anchors", "anchors-complete", "affected_anchors for the events since"},
         Expected{"not-strict-weak", "prefer-strict-weak-order", "not irreflexive"},
         Expected{"unknown-class-throws", "unknown-flaw-classes", "conformance-unknown-class"},
         Expected{"option-keeps-flaw", "fixes-remove-flaw", "with cost=0, on '"},
@@ -134,6 +139,37 @@ TEST(BrokenPlugin, RunCounterFailsOnlyAcrossRuns) {
   EXPECT_NE(same->failures.front().find("decision "), std::string::npos) << same->failures.front();
 }
 
+// A source missing one trigger fails only that check, and names the kind;
+// one that ignores its steps is caught once the plan is split into small
+// blocks; one whose anchors fall short fails only anchors-complete.
+TEST(BrokenPlugin, EventChecksNameWhatIsMissing) {
+  const ComponentReport* missing = broken_report().find("missing-trigger");
+  ASSERT_NE(missing, nullptr);
+  for (const std::string& failure : missing->find("triggers-complete")->failures)
+    EXPECT_NE(failure.find("a RangeRemoved event"), std::string::npos) << failure;
+  for (const char* name :
+       {"detect-const", "detect-threads", "undo-restores-plan", "anchors-complete"})
+    EXPECT_TRUE(missing->find(name)->passed) << name;
+  EXPECT_NE(missing->find("anchors-complete")->detail.find("skipped"), std::string::npos);
+
+  const ComponentReport* ignores = broken_report().find("ignores-range");
+  ASSERT_NE(ignores, nullptr);
+  // The first plans have two or three steps: only blocks of one split them.
+  EXPECT_NE(
+      ignores->find("detect-threads")->failures.front().find("detect over blocks of 1 step id"),
+      std::string::npos)
+      << ignores->find("detect-threads")->failures.front();
+  EXPECT_TRUE(ignores->find("detect-deterministic")->passed);
+
+  const ComponentReport* anchors = broken_report().find("wrong-anchors");
+  ASSERT_NE(anchors, nullptr);
+  EXPECT_NE(anchors->find("anchors-complete")->failures.front().find("left out step s"),
+            std::string::npos)
+      << anchors->find("anchors-complete")->failures.front();
+  for (const char* name : {"detect-threads", "triggers-complete", "undo-restores-plan"})
+    EXPECT_TRUE(anchors->find(name)->passed) << name;
+}
+
 TEST(BrokenPlugin, ThrowingNamesEachCall) {
   const CheckResult* check = broken_report().find("throwing")->find("no-exceptions");
   ASSERT_NE(check, nullptr);
@@ -186,8 +222,8 @@ TEST(BrokenPlugin, NoPlanForASolvableTaskFailsPlansTasks) {
 TEST(BrokenPlugin, OtherChecksStillPass) {
   const ComponentReport* no_fix = broken_report().find("no-fix");
   ASSERT_NE(no_fix, nullptr);
-  for (const char* name :
-       {"metadata", "detect-const", "detect-deterministic", "detect-threads", "no-exceptions"})
+  for (const char* name : {"metadata", "detect-const", "detect-deterministic", "detect-threads",
+                           "no-exceptions", "triggers-complete", "anchors-complete"})
     EXPECT_TRUE(no_fix->find(name)->passed) << name;
   const ComponentReport* keeps = broken_report().find("keeps-flaw");
   EXPECT_TRUE(keeps->find("fixes-keep-well-formed")->passed);
