@@ -246,9 +246,9 @@ void OrderGraph::undo_to(std::size_t mark) {
   }
 }
 
-void OrderGraph::changes_since(std::size_t mark, std::vector<StepId>& ordered,
-                               std::vector<StepId>& unordered) const {
-  if (mark >= trail_.size()) return;
+std::vector<OrderGraph::WordDiff> OrderGraph::changes_since(std::size_t mark) const {
+  std::vector<WordDiff> diffs;
+  if (mark >= trail_.size()) return diffs;
   // The first logged old value of a word is its value at the mark; stable
   // sorting by key keeps that one first among the word's entries.
   std::vector<WordChange> changes(
@@ -260,10 +260,12 @@ void OrderGraph::changes_since(std::size_t mark, std::vector<StepId>& ordered,
     if (i > 0 && changes[i].key == changes[i - 1].key) continue;
     const auto direction = static_cast<Direction>(changes[i].key >> 63);
     const auto node = static_cast<StepId>((changes[i].key >> 32) & 0x7fffffff);
-    const std::uint64_t now = row(direction, node)[changes[i].key & 0xffffffff];
-    if ((now & ~changes[i].old_value) != 0) ordered.push_back(node);
-    if ((changes[i].old_value & ~now) != 0) unordered.push_back(node);
+    const auto word = static_cast<std::uint32_t>(changes[i].key & 0xffffffff);
+    const std::uint64_t now = row(direction, node)[word];
+    if (now != changes[i].old_value)
+      diffs.push_back({node, direction == Direction::kSuccessors, word, changes[i].old_value, now});
   }
+  return diffs;
 }
 
 bool OrderGraph::necessarily_before(StepId before, StepId after) const {

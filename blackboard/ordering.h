@@ -76,15 +76,22 @@ class OrderGraph {
   std::size_t mark() const { return trail_.size(); }
   void undo_to(std::size_t mark);
 
+  // One closure word that differs from what it was at a trail mark: bit i
+  // of `before` / `now` is node word * 64 + i, necessarily after
+  // (successors) or before `node`.
+  struct WordDiff {
+    StepId node = 0;
+    bool successors = true;
+    std::uint32_t word = 0;
+    std::uint64_t before = 0;
+    std::uint64_t now = 0;
+  };
   // What the mutations since trail mark `mark` changed in the closure, net:
-  // appends to `ordered` every node now ordered with some node it was not
-  // ordered with at the mark (both ends of every such pair), and to
-  // `unordered` every node no longer ordered with one it was ordered with.
-  // Read from the trail's word log, so the cost is that of the changes, not
-  // of the graph; an added order that was already implied changes nothing.
-  // Either list may hold a node twice.
-  void changes_since(std::size_t mark, std::vector<StepId>& ordered,
-                     std::vector<StepId>& unordered) const;
+  // every word that differs now, once, ordered by (successors first, node,
+  // word). Read from the trail's word log, so the cost is that of the
+  // changes, not of the graph; an order that was already implied changes
+  // nothing.
+  std::vector<WordDiff> changes_since(std::size_t mark) const;
 
  private:
   enum class Direction : std::uint8_t { kSuccessors = 0, kPredecessors = 1 };

@@ -3,6 +3,7 @@
 // classes as they are now (plan_changes.h).
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 #include "blackboard/plan.h"
 
@@ -21,6 +22,13 @@ void IdSet::sort() { std::sort(ids_.begin(), ids_.end()); }
 
 namespace {
 
+bool word_before(const OrderGraph::WordDiff& diff, bool successors, StepId node,
+                 std::uint32_t word) {
+  if (diff.successors != successors) return diff.successors;  // successors first
+  if (diff.node != node) return diff.node < node;
+  return diff.word < word;
+}
+
 template <typename Id>
 void sort_unique(std::vector<Id>& ids) {
   std::sort(ids.begin(), ids.end());
@@ -28,6 +36,27 @@ void sort_unique(std::vector<Id>& ids) {
 }
 
 }  // namespace
+
+bool PlanChanges::order_changed(StepId a, StepId b) const {
+  // a < b is bit b of a's successor row, b < a bit a of b's.
+  for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, a}}) {
+    const auto word = static_cast<std::uint32_t>(to / 64);
+    const auto it = std::lower_bound(
+        order_words_.begin(), order_words_.end(), 0,
+        [&](const OrderGraph::WordDiff& diff, int) { return word_before(diff, true, from, word); });
+    if (it != order_words_.end() && it->successors && it->node == from && it->word == word &&
+        (((it->before ^ it->now) >> (to % 64)) & 1) != 0)
+      return true;
+  }
+  return false;
+}
+
+bool PlanChanges::predecessors_changed(StepId step) const {
+  const auto it = std::lower_bound(
+      order_words_.begin(), order_words_.end(), 0,
+      [&](const OrderGraph::WordDiff& diff, int) { return word_before(diff, false, step, 0); });
+  return it != order_words_.end() && !it->successors && it->node == step;
+}
 
 PlanChanges Plan::changes_since(std::size_t mark) const {
   if (mark > events_.size()) throw std::out_of_range("Plan::changes_since: mark is in the future");
@@ -155,13 +184,14 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
   steps_of(changes.regrouped_nodes_, changes.regrouped_steps_);
   steps_of(changes.rebound_nodes_, changes.rebound_steps_);
 
-  std::vector<StepId> ordered;
-  std::vector<StepId> unordered;
-  order_.changes_since(undo_[mark].order_mark, ordered, unordered);
-  for (StepId step : ordered)
-    if (step < steps) changes.ordered_steps_.insert(step);
-  for (StepId step : unordered)
-    if (step < steps) changes.unordered_steps_.insert(step);
+  // Both ends of a pair that changed have a word that changed: the first's
+  // successor row, the second's predecessor row.
+  changes.order_words_ = order_.changes_since(undo_[mark].order_mark);
+  for (const OrderGraph::WordDiff& diff : changes.order_words_) {
+    if (diff.node >= steps) continue;
+    if ((diff.now & ~diff.before) != 0) changes.ordered_steps_.insert(diff.node);
+    if ((diff.before & ~diff.now) != 0) changes.unordered_steps_.insert(diff.node);
+  }
 
   sort_unique(changes.added_ranges_);
   sort_unique(changes.removed_ranges_);

@@ -19,6 +19,7 @@
 
 #include "blackboard/codesignation.h"
 #include "blackboard/events.h"
+#include "blackboard/ordering.h"
 #include "blackboard/plan_types.h"
 
 namespace ipem::blackboard {
@@ -72,6 +73,11 @@ class PlanChanges {
   // in between excised or expanded).
   const IdSet& ordered_steps() const { return ordered_steps_; }
   const IdSet& unordered_steps() const { return unordered_steps_; }
+  // Whether `a` and `b` are ordered (either way) now and were not before the
+  // stretch, or were and are not; and whether the steps necessarily before
+  // `step` are others than they were. O(log) in the words changed.
+  bool order_changed(StepId a, StepId b) const;
+  bool predecessors_changed(StepId step) const;
   // Codesignation nodes whose class may hold other nodes now
   // (necessarily_codesignate, value, find may answer otherwise): every
   // member of the classes, as they are now, of the nodes of each
@@ -112,6 +118,7 @@ class PlanChanges {
   std::vector<RangeId> removed_ranges_;
   IdSet ordered_steps_;
   IdSet unordered_steps_;
+  std::vector<OrderGraph::WordDiff> order_words_;  // as OrderGraph::changes_since orders them
   IdSet regrouped_nodes_;
   IdSet regrouped_steps_;
   IdSet rebound_nodes_;

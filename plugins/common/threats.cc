@@ -1,5 +1,7 @@
 #include "plugins/common/threats.h"
 
+#include <bit>
+
 #include "plugins/common/literal_match.h"
 
 namespace ipem::plugins::common {
@@ -39,13 +41,25 @@ bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect,
 
 namespace {
 
+// threatens() for every step, but only over the steps that may fall between
+// the producer and the consumer: the complement of the producer's
+// predecessors and the consumer's successors, a word at a time.
 bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode) {
   if (!plan.range_alive(range)) return false;
-  for (bb::StepId step = 0; step < plan.step_count(); ++step) {
-    if (!can_clobber(plan, step)) continue;
-    for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
-      if (threatens(plan, step, e, range, mode)) return true;
-  }
+  const bb::Range& protection = plan.range(range);
+  const bb::PlanLiteral literal = plan.consumed_literal(range);
+  const std::span<const std::uint64_t> before = plan.orders().predecessor_bits(protection.producer);
+  const std::span<const std::uint64_t> after = plan.orders().successor_bits(protection.consumer);
+  const std::size_t steps = plan.step_count();
+  for (std::size_t w = 0; w < before.size(); ++w)
+    for (std::uint64_t window = ~(before[w] | after[w]); window != 0; window &= window - 1) {
+      const auto step = static_cast<bb::StepId>(w * 64 + std::countr_zero(window));
+      if (step >= steps) break;
+      if (step == protection.producer || step == protection.consumer || !can_clobber(plan, step))
+        continue;
+      for (const bb::PlanLiteral& effect : plan.effects(step))
+        if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
+    }
   return false;
 }
 

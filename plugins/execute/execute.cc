@@ -104,11 +104,14 @@ class Execute final : public KnowledgeSource {
   }
 
   // Only a candidate can be ready: an unexecuted primitive step whose every
-  // precondition a live range from BEGIN supports. A candidate is detected
-  // again when the changes reach it: its own record, orders, arguments or
-  // ranges (touched_steps), a threat on one of its ranges by a step the
-  // changes touched, a range changed that one of its effects could clobber,
-  // or an executing step touched (they race).
+  // precondition a live range from BEGIN supports (plus the kept flaws). A
+  // candidate is detected again when a change reaches one of the paper's
+  // conditions for it: its own record, arguments, ranges or their support
+  // (a-c), its predecessors (c), its order to an executing step or that
+  // step's arguments (e), or a threat on it (d): a pair of it or of one of its
+  // ranges' threats whose order changed, a range added that it now
+  // threatens or one removed that it may have, a threatener added, a
+  // literal or a threatener's effect rebound.
   void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
                         std::span<const Flaw> cached, AnchorSet& anchors) const override {
     // An execution, a time-out or an excision changes what comes first for
@@ -117,56 +120,125 @@ class Execute final : public KnowledgeSource {
       anchors.add_whole_plan();
       return;
     }
-    const bb::IdSet& touched = changes.touched_steps();
-    std::vector<bb::StepId> candidates;
-    for (const Flaw& flaw : cached) candidates.push_back(flaw.key[0]);
+    std::vector<bb::StepId> was_ready;
+    for (const Flaw& flaw : cached) was_ready.push_back(flaw.key[0]);
+    std::vector<bb::StepId> candidates = was_ready;
     for (bb::StepId step = 0; step < plan.step_count(); ++step)
       if (unexecuted_action(plan, step) && supported_from_begin(plan, step))
         candidates.push_back(step);
-    for (bb::StepId step : touched.ids())
-      if (plan.alive(step) && plan.state(step) == bb::StepState::kExecuting) {
-        anchors.add(candidates);  // what races it may have changed for all
-        return;
-      }
-    // The (predicate, sign) keys of what touched steps may clobber, and of
-    // the literals of the ranges changed: added, removed, or whose consumer
-    // was rebound.
-    const std::size_t predicates = plan.domain().predicates.size();
-    std::vector<bool> clobbered_by_touched(2 * predicates, false);
-    const auto key = [&](const bb::PlanLiteral& literal, bool as_clobber) {
-      // An effect of one sign clobbers a literal of the other.
-      return 2 * std::size_t{literal.predicate} + ((literal.positive != as_clobber) ? 1 : 0);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+
+    const bool possible = mode_ == ThreatCodesignation::kPossible;
+    const bb::IdSet& bound = possible ? changes.rebound_nodes() : changes.regrouped_nodes();
+    const bb::IdSet& bound_steps = possible ? changes.rebound_steps() : changes.regrouped_steps();
+    const auto reordered = [&](bb::StepId step) {
+      return changes.ordered_steps().contains(step) || changes.unordered_steps().contains(step);
     };
-    for (bb::StepId step : touched.ids())
-      if (common::can_clobber(plan, step))
-        for (const bb::PlanLiteral& effect : plan.effects(step))
-          if (effect.predicate < predicates) clobbered_by_touched[key(effect, true)] = true;
-    std::vector<bool> changed_literals(2 * predicates, false);
-    const auto note_range = [&](bb::RangeId r) {
-      const bb::PlanLiteral literal = plan.consumed_literal(r);
-      if (literal.predicate < predicates) changed_literals[key(literal, false)] = true;
+    const auto literal_bound = [&](const bb::PlanLiteral& literal) {
+      return std::any_of(literal.args.begin(), literal.args.end(),
+                         [&](bb::VarId node) { return bound.contains(node); });
     };
-    for (const std::span<const bb::RangeId> ranges :
-         {changes.added_ranges(), changes.removed_ranges()})
-      for (bb::RangeId r : ranges) note_range(r);
-    if (!changes.rebound_steps().empty())
+    // Whether `step` may fall inside `range` and has an effect of the
+    // predicate and the other sign of its literal: orders and predicates
+    // only, since the bindings may have been what changed.
+    const auto could_threaten = [&](bb::StepId step, bb::RangeId range) {
+      const bb::Range& r = plan.range(range);
+      if (step == r.producer || step == r.consumer || !common::can_clobber(plan, step) ||
+          !plan.possibly_before(r.producer, step) || !plan.possibly_before(step, r.consumer))
+        return false;
+      const bb::PlanLiteral literal = plan.consumed_literal(range);
+      for (const bb::PlanLiteral& effect : plan.effects(step))
+        if (effect.predicate == literal.predicate && effect.positive != literal.positive)
+          return true;
+      return false;
+    };
+    const auto threatens_now = [&](bb::StepId step, bb::RangeId range) {
+      for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
+        if (common::threatens(plan, step, e, range, mode_)) return true;
+      return false;
+    };
+    // The steps added, and those that may clobber whose orders or effects
+    // changed.
+    std::vector<bb::StepId> added, moved, rebound;
+    for (bb::StepId step : changes.changed_steps().ids())
+      if (plan.alive(step) && common::can_clobber(plan, step)) added.push_back(step);
+    for (const bb::IdSet* set : {&changes.ordered_steps(), &changes.unordered_steps()})
+      for (bb::StepId step : set->ids())
+        if (common::can_clobber(plan, step)) moved.push_back(step);
+    for (bb::StepId step : bound_steps.ids())
+      if (common::can_clobber(plan, step)) rebound.push_back(step);
+    std::vector<bb::StepId> executing;
+    for (bb::StepId step = 0; step < plan.step_count(); ++step)
+      if (plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
+          plan.state(step) == bb::StepState::kExecuting)
+        executing.push_back(step);
+    // Ranges whose literal was rebound; consumers whose support from BEGIN
+    // the world may have changed (a fact gone, or come where a closed-world
+    // range relies on its absence).
+    std::vector<bb::RangeId> rebound_ranges;
+    if (!bound.empty())
       for (bb::RangeId r = 0; r < plan.range_count(); ++r)
-        if (plan.range_alive(r) && changes.rebound_steps().contains(plan.range(r).consumer))
-          note_range(r);
-    for (bb::StepId step : candidates) {
-      bool reached = touched.contains(step);
+        if (plan.range_alive(r) && literal_bound(plan.consumed_literal(r)))
+          rebound_ranges.push_back(r);
+    std::vector<bb::StepId> world_touched;
+    for (bb::CwdFactId fact : changes.removed_facts())
+      for (bb::RangeId r : plan.ranges_from_cwd_fact(fact))
+        world_touched.push_back(plan.range(r).consumer);
+    if (!changes.added_facts().empty())
+      for (bb::RangeId r : plan.ranges_produced_by(bb::kBeginStep))
+        if (plan.closed_world(r)) world_touched.push_back(plan.range(r).consumer);
+    std::sort(world_touched.begin(), world_touched.end());
+    const auto reached = [&](bb::StepId c) {
+      const bool ready_before = std::binary_search(was_ready.begin(), was_ready.end(), c);
+      // (a), (b) and the arguments: its record, its ranges, their support.
+      if (changes.changed_steps().contains(c) || changes.rebound_steps().contains(c) ||
+          changes.predecessors_changed(c))
+        return true;
       for (const std::span<const bb::RangeId> ranges :
-           {plan.ranges_produced_by(step), plan.ranges_consumed_by(step)})
-        for (bb::RangeId r = 0; !reached && r < ranges.size(); ++r) {
-          const bb::PlanLiteral literal = plan.consumed_literal(ranges[r]);
-          reached = (literal.predicate < predicates && clobbered_by_touched[key(literal, false)]) ||
-                    changes.rebound_steps().contains(plan.range(ranges[r]).consumer);
+           {changes.added_ranges(), changes.removed_ranges()})
+        for (bb::RangeId r : ranges)
+          if (plan.range(r).producer == c || plan.range(r).consumer == c) return true;
+      if (std::binary_search(world_touched.begin(), world_touched.end(), c)) return true;
+      // (e) against the executing steps.
+      for (bb::StepId x : executing)
+        if (changes.rebound_steps().contains(x) || changes.order_changed(x, c)) return true;
+      // (d), as the clobberer.
+      if (common::can_clobber(plan, c)) {
+        if (reordered(c))
+          for (bb::RangeId r = 0; r < plan.range_count(); ++r)
+            if ((plan.range_alive(r) || std::binary_search(changes.removed_ranges().begin(),
+                                                           changes.removed_ranges().end(), r)) &&
+                (changes.order_changed(c, plan.range(r).producer) ||
+                 changes.order_changed(c, plan.range(r).consumer)))
+              return true;
+        for (bb::RangeId r : changes.added_ranges())
+          if (ready_before && plan.range_alive(r) && threatens_now(c, r)) return true;
+        for (bb::RangeId r : changes.removed_ranges())
+          if (!ready_before && could_threaten(c, r)) return true;
+        for (bb::RangeId r : rebound_ranges)
+          if (could_threaten(c, r)) return true;
+      }
+      // (d), as the producer or consumer of a threatened range.
+      for (const std::span<const bb::RangeId> ranges :
+           {plan.ranges_produced_by(c), plan.ranges_consumed_by(c)})
+        for (bb::RangeId r : ranges) {
+          if (literal_bound(plan.consumed_literal(r))) return true;
+          const bb::Range& range = plan.range(r);
+          for (bb::StepId a : moved)
+            if (changes.order_changed(a, range.producer) ||
+                changes.order_changed(a, range.consumer))
+              return true;
+          for (bb::StepId a : rebound)
+            if (could_threaten(a, r)) return true;
+          if (ready_before)
+            for (bb::StepId a : added)
+              if (threatens_now(a, r)) return true;
         }
-      if (!reached && common::can_clobber(plan, step))
-        for (const bb::PlanLiteral& effect : plan.effects(step))
-          if (effect.predicate < predicates && changed_literals[key(effect, true)]) reached = true;
-      if (reached) anchors.add(step);
-    }
+      return false;
+    };
+    for (bb::StepId c : candidates)
+      if (reached(c)) anchors.add(c);
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {

@@ -88,12 +88,14 @@ class Linearize final : public KnowledgeSource {
       return false;
     };
     const std::span<const bb::RangeId> removed = changes.removed_ranges();
-    // Threats that may have gone: from a step that gained an order (to the
-    // range's producer or consumer, perhaps), on a range removed, or on a
-    // literal rebound.
+    // Threats that may have gone: from a step now ordered with the range's
+    // producer or consumer, on a range removed, or on a literal rebound.
     for (const Flaw& flaw : cached) {
       const auto [clobberer, effect, range] = flaw_parts(flaw);
-      if (changes.ordered_steps().contains(clobberer) ||
+      const bb::Range& protection = plan.range(range);
+      if ((changes.ordered_steps().contains(clobberer) &&
+           (changes.order_changed(clobberer, protection.producer) ||
+            changes.order_changed(clobberer, protection.consumer))) ||
           std::binary_search(removed.begin(), removed.end(), range) || literal_bound(range))
         anchors.add(clobberer);
     }

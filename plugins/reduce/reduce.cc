@@ -1,5 +1,6 @@
 #include "plugins/reduce/reduce.h"
 
+#include <algorithm>
 #include <memory>
 #include <sstream>
 
@@ -117,14 +118,18 @@ class Reduce final : public KnowledgeSource {
          {changes.added_ranges(), changes.removed_ranges()})
       for (bb::RangeId r : ranges) anchors.add(plan.range(r).consumer);
     if (new_allowed(plan)) return;
-    bool compounds = false;
-    for (bb::StepId s = 0; s < plan.step_count() && !compounds; ++s)
-      compounds = plan.alive(s) && plan.kind(s) == bb::StepKind::kCompound;
-    // An order between a compound and a consumer has both in one of these.
-    if (compounds) {
-      anchors.add(changes.ordered_steps().ids());
-      anchors.add(changes.unordered_steps().ids());
-    }
+    std::vector<bb::StepId> compounds;
+    for (bb::StepId s = 0; s < plan.step_count(); ++s)
+      if (plan.alive(s) && plan.kind(s) == bb::StepKind::kCompound) compounds.push_back(s);
+    // A consumer whose order to a live compound changed (both are among
+    // the steps reordered).
+    if (!compounds.empty())
+      for (const bb::IdSet* reordered : {&changes.ordered_steps(), &changes.unordered_steps()})
+        for (bb::StepId consumer : reordered->ids())
+          if (is_consumer(plan, consumer) &&
+              std::any_of(compounds.begin(), compounds.end(),
+                          [&](bb::StepId k) { return changes.order_changed(k, consumer); }))
+            anchors.add(consumer);
     std::shared_ptr<const common::TaskEffects> effects;
     for (bb::StepId k : changes.changed_steps().ids()) {
       if (plan.kind(k) != bb::StepKind::kCompound) continue;

@@ -36,6 +36,17 @@ TEST_F(PlanChangesTest, AnOrderReachesBothSidesOfTheClosure) {
   PlanChanges changes = plan_.changes_since(mark);
   EXPECT_EQ(ids(changes.ordered_steps()), (std::vector<std::uint32_t>{s2, s3, s4, s5}));
   EXPECT_TRUE(changes.unordered_steps().empty());
+  // Pair by pair, and which steps have other predecessors now.
+  EXPECT_TRUE(changes.order_changed(s2, s5));
+  EXPECT_TRUE(changes.order_changed(s5, s2));
+  EXPECT_TRUE(changes.order_changed(s3, s4));
+  EXPECT_FALSE(changes.order_changed(s2, s3));
+  EXPECT_FALSE(changes.order_changed(s4, s5));
+  EXPECT_FALSE(changes.order_changed(kBeginStep, s4));
+  EXPECT_TRUE(changes.predecessors_changed(s4));
+  EXPECT_TRUE(changes.predecessors_changed(s5));
+  EXPECT_FALSE(changes.predecessors_changed(s3));
+  EXPECT_FALSE(changes.predecessors_changed(s2));
   EXPECT_EQ(changes.kinds(), event_mask(EventKind::kOrderAdded));
   EXPECT_EQ(changes.from(), mark);
   EXPECT_EQ(changes.to(), plan_.mark());
