@@ -30,3 +30,4 @@ target_compile_definitions(conformance_gtest_tests PRIVATE
   IPEM_PLUGIN_FILE="$<TARGET_FILE:ipem_plugin_reduce>")
 add_dependencies(conformance_gtest_tests ipem_plugin_reduce)
 add_test(NAME conformance_gtest_adapter COMMAND conformance_gtest_tests)
+set_tests_properties(conformance_gtest_adapter PROPERTIES ENVIRONMENT "${IPEM_TEST_ENVIRONMENT}")

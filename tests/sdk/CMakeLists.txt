@@ -17,4 +17,4 @@ set(sdk_args
 add_test(NAME sdk.install_and_build_templates
   COMMAND ${CMAKE_COMMAND} ${sdk_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk_test.cmake)
 set_tests_properties(sdk.install_and_build_templates PROPERTIES
-  LABELS sdk RUN_SERIAL TRUE TIMEOUT 600)
+  LABELS sdk RUN_SERIAL TRUE TIMEOUT 600 ENVIRONMENT "${IPEM_TEST_ENVIRONMENT}")
