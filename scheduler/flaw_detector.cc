@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -60,11 +61,23 @@ std::vector<DetectionJobResult> FlawDetector::run(const blackboard::Plan& plan,
   if (threads_ == 1 || jobs.size() < 2 || steps < kParallelSteps) {
     for (std::size_t i = 0; i < jobs.size(); ++i) run_job(i);
   } else {
+    // One task per job, taken in a stride over the list: job costs differ
+    // by orders of magnitude, and a source's jobs lie side by side (a
+    // conflict test costs more than a step test), so whichever half of the
+    // range a thread steals holds some of every source's. Results still go
+    // to their job's slot.
+    const std::size_t stride = std::max<std::size_t>(1, jobs.size() / 16);
+    std::vector<std::size_t> order;
+    order.reserve(jobs.size());
+    for (std::size_t offset = 0; offset < stride; ++offset)
+      for (std::size_t i = offset; i < jobs.size(); i += stride) order.push_back(i);
     arena_.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size()),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i != r.end(); ++i) run_job(i);
-                        });
+      tbb::parallel_for(
+          tbb::blocked_range<std::size_t>(0, order.size(), 1),
+          [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t k = r.begin(); k != r.end(); ++k) run_job(order[k]);
+          },
+          tbb::simple_partitioner());
     });
   }
   return results;

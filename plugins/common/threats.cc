@@ -67,10 +67,22 @@ bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignati
 
 bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignation mode) {
   if (!plan.alive(step)) return false;
-  if (can_clobber(plan, step))
-    for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
-      for (bb::RangeId r = 0; r < plan.range_count(); ++r)
-        if (threatens(plan, step, e, r, mode)) return true;
+  // As the clobberer: threatens() over every range, the two order bits
+  // first, since most ranges of a plan lie before or after the step.
+  if (can_clobber(plan, step)) {
+    const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+    for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
+      if (!plan.range_alive(r)) continue;
+      const bb::Range& protection = plan.range(r);
+      if (step == protection.producer || step == protection.consumer ||
+          !plan.possibly_before(protection.producer, step) ||
+          !plan.possibly_before(step, protection.consumer))
+        continue;
+      const bb::PlanLiteral literal = plan.consumed_literal(r);
+      for (const bb::PlanLiteral& effect : effects)
+        if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
+    }
+  }
   for (bb::RangeId r : plan.ranges_produced_by(step))
     if (range_threatened(plan, r, mode)) return true;
   for (bb::RangeId r : plan.ranges_consumed_by(step))

@@ -48,20 +48,38 @@ class Linearize final : public KnowledgeSource {
             any = true;
           }
     if (!any) return;
-    std::vector<std::vector<bb::RangeId>> by_predicate(wanted.size());
+    // Each range with what the test below reads of it, read once per block.
+    struct Protected {
+      bb::RangeId id;
+      bb::StepId producer;
+      bb::StepId consumer;
+      bb::PlanLiteral literal;
+    };
+    std::vector<std::vector<Protected>> by_predicate(wanted.size());
     for (bb::RangeId r = 0; r < plan.range_count(); ++r)
       if (plan.range_alive(r)) {
-        const bb::PredicateId predicate = plan.consumed_literal(r).predicate;
-        if (predicate < by_predicate.size() && wanted[predicate])
-          by_predicate[predicate].push_back(r);
+        const bb::PlanLiteral literal = plan.consumed_literal(r);
+        if (literal.predicate < by_predicate.size() && wanted[literal.predicate])
+          by_predicate[literal.predicate].push_back(
+              {r, plan.range(r).producer, plan.range(r).consumer, literal});
       }
+    // common::threatens, its tests reordered: the sign, then the two order
+    // bits, which rule out most pairs of a plan ordered as far as its
+    // ranges need, and only then the codesignation.
+    const bb::Codesignation& bindings = plan.bindings();
     for (bb::StepId step = steps.first; step < last; ++step) {
       if (!common::can_clobber(plan, step)) continue;
       const std::span<const bb::PlanLiteral> effects = plan.effects(step);
       for (std::uint32_t e = 0; e < effects.size(); ++e) {
-        if (effects[e].predicate >= by_predicate.size()) continue;
-        for (bb::RangeId r : by_predicate[effects[e].predicate])
-          if (threatens(plan, step, e, r)) out.push_back(Flaw{0, {step, e, r, 0}});
+        const bb::PlanLiteral& effect = effects[e];
+        if (effect.predicate >= by_predicate.size()) continue;
+        for (const Protected& range : by_predicate[effect.predicate])
+          if (range.literal.positive != effect.positive &&
+              range.literal.args.size() == effect.args.size() && step != range.producer &&
+              step != range.consumer && plan.possibly_before(range.producer, step) &&
+              plan.possibly_before(step, range.consumer) &&
+              common::literal_clobbers(bindings, effect, range.literal, mode_))
+            out.push_back(Flaw{0, {step, e, range.id, 0}});
       }
     }
   }
