@@ -1,6 +1,11 @@
 # Benchmarks (Google Benchmark). Never run by the test suite.
-add_executable(blackboard_bench blackboard_bench.cc)
-target_link_libraries(blackboard_bench PRIVATE ipem_blackboard benchmark::benchmark)
+# blackboard_bench: the constraint stores (blackboard_bench.cc) and flaw
+# detection, full against incremental (detection_bench.cc, on the plans of
+# detection_plans.cc), with the built-in knowledge sources linked statically.
+add_executable(blackboard_bench blackboard_bench.cc detection_bench.cc detection_plans.cc)
+target_link_libraries(blackboard_bench PRIVATE ipem_blackboard ipem_scheduler ipem_pddl
+  ipem_builtin_plugins benchmark::benchmark)
+target_compile_definitions(blackboard_bench PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Repair latency: a plan repaired after a world event against one made again
 # from scratch on the changed state (docs/performance.md, "Repair latency").
