@@ -246,6 +246,28 @@ void OrderGraph::undo_to(std::size_t mark) {
   }
 }
 
+std::vector<OrderGraph::WordDiff> OrderGraph::changes_since(std::size_t mark) const {
+  std::vector<WordDiff> diffs;
+  if (mark >= trail_.size()) return diffs;
+  // The first logged old value of a word is its value at the mark; stable
+  // sorting by key keeps that one first among the word's entries.
+  std::vector<WordChange> changes(
+      word_log_.begin() + static_cast<std::ptrdiff_t>(trail_[mark].word_log_begin),
+      word_log_.end());
+  std::stable_sort(changes.begin(), changes.end(),
+                   [](const WordChange& a, const WordChange& b) { return a.key < b.key; });
+  for (std::size_t i = 0; i < changes.size(); ++i) {
+    if (i > 0 && changes[i].key == changes[i - 1].key) continue;
+    const auto direction = static_cast<Direction>(changes[i].key >> 63);
+    const auto node = static_cast<StepId>((changes[i].key >> 32) & 0x7fffffff);
+    const auto word = static_cast<std::uint32_t>(changes[i].key & 0xffffffff);
+    const std::uint64_t now = row(direction, node)[word];
+    if (now != changes[i].old_value)
+      diffs.push_back({node, direction == Direction::kSuccessors, word, changes[i].old_value, now});
+  }
+  return diffs;
+}
+
 bool OrderGraph::necessarily_before(StepId before, StepId after) const {
   const std::size_t nodes = alive_.size();
   if (before >= nodes || after >= nodes) return false;

@@ -76,6 +76,23 @@ class OrderGraph {
   std::size_t mark() const { return trail_.size(); }
   void undo_to(std::size_t mark);
 
+  // One closure word that differs from what it was at a trail mark: bit i
+  // of `before` / `now` is node word * 64 + i, necessarily after
+  // (successors) or before `node`.
+  struct WordDiff {
+    StepId node = 0;
+    bool successors = true;
+    std::uint32_t word = 0;
+    std::uint64_t before = 0;
+    std::uint64_t now = 0;
+  };
+  // What the mutations since trail mark `mark` changed in the closure, net:
+  // every word that differs now, once, ordered by (successors first, node,
+  // word). Read from the trail's word log, so the cost is that of the
+  // changes, not of the graph; an order that was already implied changes
+  // nothing.
+  std::vector<WordDiff> changes_since(std::size_t mark) const;
+
  private:
   enum class Direction : std::uint8_t { kSuccessors = 0, kPredecessors = 1 };
   enum class Change : std::uint8_t { kAddNode, kAddEdge, kRemoveEdge, kRemoveNode };

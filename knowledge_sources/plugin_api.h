@@ -20,6 +20,7 @@
 
 #include "blackboard/events.h"
 #include "blackboard/plan.h"
+#include "blackboard/plan_changes.h"
 #include "blackboard/plan_types.h"
 #include "blackboard/schema.h"
 #include "knowledge_sources/knowledge_source.h"

@@ -1,5 +1,7 @@
 #include "plugins/common/threats.h"
 
+#include <bit>
+
 #include "plugins/common/literal_match.h"
 
 namespace ipem::plugins::common {
@@ -39,13 +41,25 @@ bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect,
 
 namespace {
 
+// threatens() for every step, but only over the steps that may fall between
+// the producer and the consumer: the complement of the producer's
+// predecessors and the consumer's successors, a word at a time.
 bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode) {
   if (!plan.range_alive(range)) return false;
-  for (bb::StepId step = 0; step < plan.step_count(); ++step) {
-    if (!can_clobber(plan, step)) continue;
-    for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
-      if (threatens(plan, step, e, range, mode)) return true;
-  }
+  const bb::Range& protection = plan.range(range);
+  const bb::PlanLiteral literal = plan.consumed_literal(range);
+  const std::span<const std::uint64_t> before = plan.orders().predecessor_bits(protection.producer);
+  const std::span<const std::uint64_t> after = plan.orders().successor_bits(protection.consumer);
+  const std::size_t steps = plan.step_count();
+  for (std::size_t w = 0; w < before.size(); ++w)
+    for (std::uint64_t window = ~(before[w] | after[w]); window != 0; window &= window - 1) {
+      const auto step = static_cast<bb::StepId>(w * 64 + std::countr_zero(window));
+      if (step >= steps) break;
+      if (step == protection.producer || step == protection.consumer || !can_clobber(plan, step))
+        continue;
+      for (const bb::PlanLiteral& effect : plan.effects(step))
+        if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
+    }
   return false;
 }
 
@@ -53,15 +67,47 @@ bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignati
 
 bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignation mode) {
   if (!plan.alive(step)) return false;
-  if (can_clobber(plan, step))
-    for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
-      for (bb::RangeId r = 0; r < plan.range_count(); ++r)
-        if (threatens(plan, step, e, r, mode)) return true;
+  // As the clobberer: threatens() over every range, the two order bits
+  // first, since most ranges of a plan lie before or after the step.
+  if (can_clobber(plan, step)) {
+    const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+    for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
+      if (!plan.range_alive(r)) continue;
+      const bb::Range& protection = plan.range(r);
+      if (step == protection.producer || step == protection.consumer ||
+          !plan.possibly_before(protection.producer, step) ||
+          !plan.possibly_before(step, protection.consumer))
+        continue;
+      const bb::PlanLiteral literal = plan.consumed_literal(r);
+      for (const bb::PlanLiteral& effect : effects)
+        if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
+    }
+  }
   for (bb::RangeId r : plan.ranges_produced_by(step))
     if (range_threatened(plan, r, mode)) return true;
   for (bb::RangeId r : plan.ranges_consumed_by(step))
     if (range_threatened(plan, r, mode)) return true;
   return false;
+}
+
+ClobberIndex::ClobberIndex(const bb::Plan& plan) : by_key_(2 * plan.domain().predicates.size()) {
+  for (bb::StepId step = 0; step < plan.step_count(); ++step) {
+    if (!can_clobber(plan, step)) continue;
+    const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+    for (std::uint32_t e = 0; e < effects.size(); ++e) {
+      // A negative effect clobbers a positive literal, and the other way.
+      const std::size_t key = 2 * std::size_t{effects[e].predicate} + (effects[e].positive ? 0 : 1);
+      if (key < by_key_.size()) by_key_[key].emplace_back(step, e);
+    }
+  }
+}
+
+std::span<const std::pair<bb::StepId, std::uint32_t>> ClobberIndex::candidates(
+    const bb::PlanLiteral& protected_literal) const {
+  const std::size_t key =
+      2 * std::size_t{protected_literal.predicate} + (protected_literal.positive ? 1 : 0);
+  if (key >= by_key_.size()) return {};
+  return by_key_[key];
 }
 
 }  // namespace ipem::plugins::common

@@ -15,6 +15,7 @@ namespace {
 
 namespace bb = ipem::blackboard;
 using common::ThreatCodesignation;
+using knowledge_sources::AnchorSet;
 using knowledge_sources::Fix;
 using knowledge_sources::Flaw;
 using knowledge_sources::KnowledgeSource;
@@ -95,6 +96,41 @@ class ExtendRange final : public KnowledgeSource {
         if (!replacements(plan, r, *executing, scratch).empty())
           out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, 0}});
       }
+    }
+  }
+
+  // A flaw needs a candidate range (its producer executed; or a fact of its
+  // predicate the world added since it was made, or an executing step that
+  // started since it was made or kept): only their
+  // consumers can have one now, only the cached ones can have lost theirs.
+  // Candidates are few (ranges from executed steps), so these are detected
+  // again after any trigger.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& /*changes*/,
+                        std::span<const Flaw> cached, AnchorSet& anchors) const override {
+    for (const Flaw& flaw : cached) anchors.add(flaw.key[0]);
+    // The newest live CWD slot of each predicate, for the serendipitous case.
+    std::vector<std::optional<bb::CwdFactId>> newest(plan.domain().predicates.size());
+    if (serendipitous_)
+      for (bb::CwdFactId f = 0; f < plan.cwd_slot_count(); ++f)
+        if (plan.cwd_fact_alive(f) && plan.cwd_fact(f).predicate < newest.size())
+          newest[plan.cwd_fact(f).predicate] = f;
+    // The latest start of an executing step, for extensions to one: a range
+    // made (or kept) after it has no executing step as news.
+    std::size_t latest_start = 0;
+    if (executing_producers_)
+      for (const bb::StepId step : executing_steps(plan))
+        latest_start = std::max(latest_start, plan.step_started_at(step));
+    for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
+      if (!candidate(plan, r)) continue;
+      if (plan.state(plan.range(r).producer) == bb::StepState::kUnexecuted) {
+        const bb::PlanLiteral literal = plan.consumed_literal(r);
+        const bool fact_news = literal.positive && literal.predicate < newest.size() &&
+                               newest[literal.predicate] &&
+                               *newest[literal.predicate] >= plan.cwd_horizon(r);
+        const bool step_news = latest_start > plan.range_news_after(r);
+        if (!fact_news && !step_news) continue;  // replacements() has nothing for it
+      }
+      anchors.add(plan.range(r).consumer);
     }
   }
 
@@ -296,7 +332,9 @@ KnowledgeSourceInfo extend_range_info() {
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |
           EventKind::kCwdFactAdded | EventKind::kCwdFactRemoved | EventKind::kStepStateChanged |
-          EventKind::kStepExpanded | EventKind::kRangeKept,
+          EventKind::kStepExpanded | EventKind::kRangeKept |
+          // An Ivar may be bound to the fact's object once it is settled.
+          EventKind::kIvarSettled,
       {knowledge_sources::bool_option(
            "serendipitous", false,
            "Also extend ranges produced by unexecuted steps when the world has since added what "
@@ -308,7 +346,10 @@ KnowledgeSourceInfo extend_range_info() {
            "Also extend ranges produced by unexecuted steps to an executing step earlier in the "
            "plan that produces the same proposition and started after the range was made (paper "
            "3.3.4: a producer before the range's own).")},
-      {"extend", "keep"}};
+      {"extend", "keep"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory extend_range_factory() {

@@ -72,6 +72,12 @@
 //           not reported again until the world adds a fact (or a step starts
 //           executing) that would extend R. Returns false when no
 //           extension is offered any more.
+//
+// Detection is anchored at the consumers of candidate ranges (producer
+// executed; or a live fact of the predicate at or above the range's
+// horizon, for serendipity; or an executing step that started after
+// range_news_after) and of the kept flaws, after any trigger: candidates
+// are few. Triggers: every kind but VariableAdded.
 
 #include "knowledge_sources/plugin_api.h"
 
