@@ -22,8 +22,8 @@ void register_builtin_plugins(knowledge_sources::Registry& registry) {
         IPEM_STATIC_PLUGIN_INFO(expand)(), IPEM_STATIC_PLUGIN_INFO(excise_range)(),
         IPEM_STATIC_PLUGIN_INFO(execute)(), IPEM_STATIC_PLUGIN_INFO(excise_timed_out)(),
         IPEM_STATIC_PLUGIN_INFO(extend_range)(), IPEM_STATIC_PLUGIN_INFO(excise_redundant)(),
-        IPEM_STATIC_PLUGIN_INFO(retract_range)(),
-        IPEM_STATIC_PLUGIN_INFO(best_first)(), IPEM_STATIC_PLUGIN_INFO(ipem_strategy)()})
+        IPEM_STATIC_PLUGIN_INFO(retract_range)(), IPEM_STATIC_PLUGIN_INFO(best_first)(),
+        IPEM_STATIC_PLUGIN_INFO(ipem_strategy)()})
     registry.register_static(info);
 }
 

@@ -106,7 +106,7 @@ TEST(PlanCliErrors, BadKnowledgeSourceOptionsNameTheSetting) {
   EXPECT_EQ(r.err,
             "ipem plan: --ks-option 'oracle.depth=3': unknown knowledge source 'oracle' (found: "
             "excise-range, excise-redundant, excise-timed-out, execute, expand, extend-range, "
-            "linearize, reduce)\n");
+            "linearize, reduce, retract-range)\n");
 
   r = plan_sussman({"--ks-option", "reduce.depth=3"});
   expect_refused(r);
@@ -124,7 +124,7 @@ TEST(PlanCliErrors, BadKnowledgeSourceOptionsNameTheSetting) {
   expect_refused(r);
   EXPECT_EQ(r.err,
             "ipem plan: unknown knowledge source 'oracle' (found: excise-range, excise-redundant, "
-            "excise-timed-out, execute, expand, extend-range, linearize, reduce)\n");
+            "excise-timed-out, execute, expand, extend-range, linearize, reduce, retract-range)\n");
 }
 
 TEST(PlanCliErrors, UsageErrorsShowTheUsage) {
