@@ -292,17 +292,23 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
       candidates.begin(), candidates.end(),
       [](const Candidate& a, const Candidate& b) { return a.window.cost < b.window.cost; });
   std::optional<AdaptedSequence> best;
-  std::size_t best_cost = 0, searches = 0;
+  std::size_t best_cost = 0, searches = 0, searches_since_found = 0;
   for (const Candidate& candidate : candidates) {
-    if (best && best_cost <= candidate.window.cost) break;
+    // The estimates are the FF heuristic's, which is off by a step or two
+    // either way: a bridge within one step of the next estimate is as good
+    // as that window promises, and two more windows after the first bridge
+    // found are all that is worth their searches.
+    if (best && (best_cost <= candidate.window.cost + 1 || searches_since_found >= 2)) break;
     if (searches++ > 2 * limits.extra_windows) break;
+    searches_since_found += best.has_value();
     // A bridge is short; a search that runs long is after goals the state
     // cannot reach (the weakest precondition of a suffix may hold atoms no
     // state holds together), so its budget grows with the estimate only.
     common::ForwardSearchLimits bridge_limits = limits.replan;
     const std::size_t scale = (candidate.window.h + 1) * (candidate.window.h + 1);
     bridge_limits.max_expansions = std::min(limits.bridge_expansions, 16 * scale + 16);
-    bridge_limits.improvement_expansions = bridge_limits.max_expansions;
+    // Improving a bridge is worth a quarter of what finding one may cost.
+    bridge_limits.improvement_expansions = bridge_limits.max_expansions / 4;
     const Replay& r = replays[candidate.replay];
     if (const std::optional<std::vector<std::uint32_t>> bridge =
             r.bridge(space, candidate.window, bridge_limits)) {
