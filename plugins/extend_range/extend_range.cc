@@ -265,10 +265,16 @@ class ExtendRange final : public KnowledgeSource {
             !plan.necessarily_before(step, consumer))
           continue;
         const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+        // The effect must possibly be L as the plan binds it now: one that
+        // fits only once R's bindings are withdrawn would re-bind C behind
+        // the planner's back, to whatever the executing step happens to
+        // produce. (This also spares most ranges the withdrawal below,
+        // which rebuilds the copy's classes.)
         for (std::uint32_t e = 0; e < effects.size(); ++e)
           if (effects[e].predicate == literal.predicate &&
               effects[e].positive == literal.positive &&
-              effects[e].args.size() == literal.args.size())
+              effects[e].args.size() == literal.args.size() &&
+              common::possibly_codesignate_all(plan.bindings(), effects[e].args, literal.args))
             candidates.push_back({step, e});
       }
     }

@@ -19,7 +19,9 @@
 //     no separation to choose;
 //   - from an executing step E (not C, necessarily before C, so before P's
 //     place too): an effect of E of L's predicate and sign that possibly
-//     codesignates with L once R's bindings are withdrawn. E's execution
+//     codesignates with L as the plan binds it now (so with R's bindings:
+//     E must produce what R protects, not something C could be re-bound
+//     to). E's execution
 //     predicts it, and P then produces for nothing (excise-redundant takes
 //     it out). A timed-out step is no replacement: it expects nothing more,
 //     and what it achieved is in the CWD, where BEGIN's case finds it;

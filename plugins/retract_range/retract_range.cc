@@ -12,6 +12,7 @@ namespace ipem::plugins::retract_range {
 namespace {
 
 namespace bb = ipem::blackboard;
+using knowledge_sources::AnchorSet;
 using knowledge_sources::Fix;
 using knowledge_sources::Flaw;
 using knowledge_sources::KnowledgeSource;
@@ -75,6 +76,33 @@ class RetractRange final : public KnowledgeSource {
           out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, *reason}});
       }
     }
+  }
+
+  // Which events can make a range contested where it was not: anything
+  // that moves the world's clock or the steps' states, adds a step that may
+  // clobber, takes an order away, or (read necessarily) joins bindings, may
+  // do so anywhere, and the whole plan is looked at again. An order added
+  // or (read possibly) a binding or separation added only takes threats
+  // away, so only the kept flaws can change. A range removed leaves its
+  // consumer with an open precondition, so the ranges that consumer
+  // produces may now have a producer without support.
+  void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
+                        std::span<const Flaw> cached, AnchorSet& anchors) const override {
+    for (const Flaw& flaw : cached) anchors.add(flaw.key[0]);
+    using bb::EventKind;
+    bb::EventMask anywhere =
+        EventKind::kCwdFactAdded | EventKind::kCwdFactRemoved | EventKind::kIvarSettled |
+        EventKind::kStepStateChanged | EventKind::kStepAdded | EventKind::kStepRemoved |
+        EventKind::kStepExpanded | EventKind::kOrderRemoved | EventKind::kBindingsWithdrawn;
+    if (mode_ == common::ThreatCodesignation::kNecessary)
+      anywhere |= bb::event_mask(EventKind::kBindingAdded);
+    if ((changes.kinds() & anywhere) != 0) {
+      anchors.add_whole_plan();
+      return;
+    }
+    for (const bb::RangeId removed : changes.removed_ranges())
+      for (const bb::RangeId r : plan.ranges_produced_by(plan.range(removed).consumer))
+        if (plan.range_alive(r)) anchors.add(plan.range(r).consumer);
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
@@ -172,7 +200,10 @@ KnowledgeSourceInfo retract_range_info() {
           "codesignation", {"necessary", "possible"}, "necessary",
           "When a clobber counts as a threat: when the atoms necessarily codesignate, or when "
           "they possibly do; set it as linearize's.")},
-      {"keep", "retract"}};
+      {"keep", "retract"},
+      /*may_report_dead_ends=*/false,
+      /*fixes_may_keep_flaw=*/false,
+      knowledge_sources::DetectionScope::kAnchors};
 }
 
 knowledge_sources::KnowledgeSourceFactory retract_range_factory() {

@@ -42,6 +42,13 @@
 //            the same one if that still serves).
 // apply returns false when R is no longer contested.
 //
+// Detection is anchored at the consumer (DetectionScope::kAnchors): after
+// events that can contest a range anywhere (the world's, a step's state, a
+// step added, removed or expanded, an order removed, bindings withdrawn,
+// and, read necessarily, bindings joined) the whole plan is looked at;
+// otherwise only the kept flaws' consumers and those of the ranges produced
+// by the consumer of a range removed.
+//
 // Option `codesignation` (`necessary` | `possible`, default `necessary`):
 // which clobbers count as threats, as linearize's option of the same name.
 
