@@ -238,21 +238,6 @@ std::vector<bb::GroundAtom> atoms_to_expect(const bb::Plan& plan) {
   return atoms;
 }
 
-std::optional<std::vector<common::GroundGoal>> ground_goals(const bb::Plan& plan) {
-  std::vector<common::GroundGoal> goals;
-  const bb::Codesignation& bindings = plan.bindings();
-  for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
-    common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
-    for (const bb::VarId arg : goal.args) {
-      const std::optional<bb::ObjectId> object = bindings.value(arg);
-      if (!object) return std::nullopt;
-      ground.atom.args.push_back(*object);
-    }
-    goals.push_back(std::move(ground));
-  }
-  return goals;
-}
-
 std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSpace& space,
                                           std::span<const std::vector<bb::ObjectId>> hint,
                                           std::span<const std::int64_t> order_hint,

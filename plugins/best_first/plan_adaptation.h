@@ -86,8 +86,4 @@ std::optional<AdaptedSequence> adapt_plan(const blackboard::Plan& plan, common::
 // atoms and the atoms its executing steps are still expected to add.
 std::vector<blackboard::GroundAtom> atoms_to_expect(const blackboard::Plan& plan);
 
-// The ground goals of the plan (END's preconditions under its bindings);
-// nullopt when an argument of END is not bound.
-std::optional<std::vector<common::GroundGoal>> ground_goals(const blackboard::Plan& plan);
-
 }  // namespace ipem::plugins::best_first

@@ -409,6 +409,21 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
   return result;
 }
 
+std::optional<std::vector<common::GroundGoal>> ground_goals(const bb::Plan& plan) {
+  std::vector<common::GroundGoal> goals;
+  const bb::Codesignation& bindings = plan.bindings();
+  for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
+    common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
+    for (const bb::VarId arg : goal.args) {
+      const std::optional<bb::ObjectId> object = bindings.value(arg);
+      if (!object) return std::nullopt;
+      ground.atom.args.push_back(*object);
+    }
+    goals.push_back(std::move(ground));
+  }
+  return goals;
+}
+
 std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
                                          const common::ForwardSearchLimits& limits) {
   std::vector<bb::GroundAtom> state;
@@ -424,23 +439,14 @@ std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
     if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
     return PlanGuide(plan, std::move(found.plan), std::move(found.goal_binding));
   }
-  std::vector<common::GroundGoal> goals;
-  const bb::Codesignation& bindings = plan.bindings();
-  for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
-    common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
-    for (const bb::VarId arg : goal.args) {
-      const std::optional<bb::ObjectId> object = bindings.value(arg);
-      if (!object) return std::nullopt;
-      ground.atom.args.push_back(*object);
-    }
-    goals.push_back(std::move(ground));
-  }
+  const std::optional<std::vector<common::GroundGoal>> goals = ground_goals(plan);
+  if (!goals) return std::nullopt;
   if (plan.problem().has_htn) {
-    common::HtnSearchResult found = common::htn_search(plan.task(), state, goals, limits);
+    common::HtnSearchResult found = common::htn_search(plan.task(), state, *goals, limits);
     if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
     return PlanGuide(plan, std::move(found));
   }
-  common::ForwardSearchResult found = common::forward_search(plan.task(), state, goals, limits);
+  common::ForwardSearchResult found = common::forward_search(plan.task(), state, *goals, limits);
   if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
   return PlanGuide(plan, std::move(found.plan));
 }

@@ -161,6 +161,10 @@ class PlanGuide {
   mutable std::vector<std::uint64_t> later_;
 };
 
+// The ground goals of the plan (END's preconditions under its bindings);
+// nullopt when an argument of END is not bound.
+std::optional<std::vector<common::GroundGoal>> ground_goals(const blackboard::Plan& plan);
+
 // The guide for `plan`'s task from its current CWD to its goals (and, for
 // an HTN problem, through its initial task network); nullopt when the
 // search found no plan within `limits`, or for an HTN problem whose goal
