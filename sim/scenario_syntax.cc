@@ -71,7 +71,7 @@ bb::PredicateId find_predicate(const Source& source, const bb::PlanningTask& tas
   std::vector<std::string> known;
   for (bb::PredicateId i = 0; i < task.domain.predicates.size(); ++i) {
     const std::string& predicate = name_of(task, task.domain.predicates[i].name);
-    if (predicate == folded) return i;
+    if (fold(predicate) == folded) return i;
     known.push_back(predicate);
   }
   source.fail(name,
@@ -218,7 +218,7 @@ bb::ActionId find_action(const Source& source, const bb::PlanningTask& task, con
   const std::string folded = fold(name.text);
   std::vector<std::string> known;
   for (bb::ActionId i = 0; i < task.domain.actions.size(); ++i) {
-    if (name_of(task, task.domain.actions[i].name) == folded) return i;
+    if (fold(name_of(task, task.domain.actions[i].name)) == folded) return i;
     known.push_back(name_of(task, task.domain.actions[i].name));
   }
   source.fail(
@@ -233,7 +233,7 @@ bb::ObjectId find_object(const Source& source, const bb::PlanningTask& task, con
   const std::string folded = fold(name.text);
   std::vector<std::string> known;
   for (bb::ObjectId i = 0; i < task.problem.objects.size(); ++i) {
-    if (name_of(task, task.problem.objects[i].name) == folded) return i;
+    if (fold(name_of(task, task.problem.objects[i].name)) == folded) return i;
     known.push_back(name_of(task, task.problem.objects[i].name));
   }
   source.fail(name, "unknown object " + describe(name) + "; the problem's objects are " +

@@ -171,6 +171,27 @@ TEST(ScenarioTest, SectionsComeInAnyOrderAndNamesIgnoreCase) {
             (std::vector<GroundLiteral>{add(atom(task, "on", {"d", "c"}))}));
 }
 
+// The other way round: a problem that declares its names in mixed case (as
+// IPC problems do: `GroundStation2`, `Van1`) is referred to in any case.
+TEST(ScenarioTest, MixedCaseDeclarationsAreFoundInAnyCase) {
+  const Scenario scenario = read_scenario_text(R"(
+(define (scenario courier)
+  (:domain "../domains/courier/domain.hddl")
+  (:problem "../domains/courier/ordered.hddl")
+  (:action drive :duration 2)
+  (:action PICKUP :duration 1)
+  (:event 1.5 (and (not (parcelat parcela depot)) (PARCELAT ParcelA market))))
+)",
+                                               inline_file());
+  const bb::PlanningTask& task = *scenario.task;
+  EXPECT_EQ(scenario.settings.actions.at(action(task, "Drive")).duration, 2.0);
+  EXPECT_EQ(scenario.settings.actions.at(action(task, "PickUp")).duration, 1.0);
+  ASSERT_EQ(scenario.settings.events.size(), 1u);
+  EXPECT_EQ(scenario.settings.events[0].changes,
+            (std::vector<GroundLiteral>{del(atom(task, "ParcelAt", {"ParcelA", "Depot"})),
+                                        add(atom(task, "ParcelAt", {"ParcelA", "Market"}))}));
+}
+
 TEST(ScenarioTest, SensedValuesAreStoredByIvarParameter) {
   const Scenario scenario = read_scenario_text(
       dinner_scenario("(:action ask :duration 2 :sense ?thing fondue)"), inline_file());
