@@ -184,15 +184,25 @@ class Replay {
     };
     const std::size_t prefix = begin >= n_ ? kept_.size() : kept_before_[begin - first()];
     for (std::size_t k = 0; k < prefix; ++k) keep(kept_[k]);
+    // A bridge step that is a step the sequence leaves out, the same action
+    // on the same objects (a load the bridge does again after a detour),
+    // keeps that plan step rather than a new one: the partial plan then
+    // moves it instead of excising it and adding its twin.
+    std::vector<bool> reused(n_, false);
+    const auto left_out = [&](std::size_t i) { return i < begin ? dropped_[i] : i < end; };
     for (GroundStep& step : bridge) {
+      bb::StepId plan_step = bb::kNoStep;
+      for (std::size_t i = first(); i < n_ && plan_step == bb::kNoStep; ++i)
+        if (left_out(i) && !reused[i] && g_.remaining.ground[i] == step) {
+          reused[i] = true;
+          plan_step = g_.remaining.steps[i];
+        }
       out.steps.push_back(std::move(step));
-      out.plan_steps.push_back(bb::kNoStep);
+      out.plan_steps.push_back(plan_step);
     }
     for (std::size_t j = end; j < n_; ++j) keep(j);
-    for (std::size_t i = first(); i < n_; ++i) {
-      const bool left_out = i < begin ? dropped_[i] : i < end;
-      if (left_out) out.dropped.push_back(g_.remaining.steps[i]);
-    }
+    for (std::size_t i = first(); i < n_; ++i)
+      if (left_out(i) && !reused[i]) out.dropped.push_back(g_.remaining.steps[i]);
     std::sort(out.dropped.begin(), out.dropped.end());
     return out;
   }

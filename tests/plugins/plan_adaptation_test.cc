@@ -174,6 +174,47 @@ TEST_F(AdaptArm, AStepThatCanNeverApplyAgainIsReplacedAndDropped) {
     common::ground::apply(space_->ground(), *a, state.data());
   }
   EXPECT_TRUE(common::ground::is_goal(space_->goals(), state.data()));
+  // Whichever window it bridged, the old steps are the plan's own: a bridge
+  // that does pick-up a and stack a b again keeps those plan steps rather
+  // than dropping them for twins.
+  EXPECT_TRUE(adapted->dropped.empty());
+  for (std::size_t i = 0; i < adapted->steps.size(); ++i) {
+    if (adapted->steps[i] == ground("pick-up", {"a"})) {
+      EXPECT_EQ(adapted->plan_steps[i], pick_);
+    }
+    if (adapted->steps[i] == ground("stack", {"a", "b"})) {
+      EXPECT_EQ(adapted->plan_steps[i], stack_);
+    }
+  }
+}
+
+// No bridge within budget: the rest is planned again from the failing
+// step, and that plan does both old steps again after clearing a, so they
+// are kept, moved after its own steps, not dropped for twins.
+TEST_F(AdaptArm, ARestPlannedAgainKeepsTheOldStepsItRedoes) {
+  world_removes(plan_, "on-table", {"b"});
+  world_removes(plan_, "clear", {"a"});
+  world_adds(plan_, "on", {"b", "a"});
+  AdaptationLimits limits;
+  limits.bridge_expansions = 0;  // no bridge: the tail planned again
+  const std::vector<bb::GroundAtom> cwd = best_first::atoms_to_expect(plan_);
+  space_ = common::SearchSpace::build(task_, cwd, *best_first::ground_goals(plan_));
+  ASSERT_TRUE(space_);
+  const std::optional<AdaptedSequence> adapted =
+      best_first::adapt_plan(plan_, *space_, {}, {}, limits);
+  ASSERT_TRUE(adapted);
+  ASSERT_EQ(adapted->steps.size(), adapted->plan_steps.size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < adapted->steps.size(); ++i) {
+    if (adapted->plan_steps[i] == bb::kNoStep) continue;
+    ++kept;
+    EXPECT_EQ(adapted->steps[i], adapted->plan_steps[i] == pick_ ? ground("pick-up", {"a"})
+                                                                 : ground("stack", {"a", "b"}));
+  }
+  EXPECT_EQ(kept, 2u);
+  EXPECT_TRUE(adapted->dropped.empty());
+  EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kReplanned);
+  EXPECT_EQ(adapted->steps.size(), 4u);
 }
 
 TEST(AdaptHierarchical, AnHtnPlanIsNotAdapted) {
