@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "blackboard/ground_literal.h"
 #include "blackboard/pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
 
@@ -55,16 +56,6 @@ std::string problem_text(const World& world, const std::vector<std::size_t>& goa
     out << " (on " << final_world.name(b) << " " << final_world.name(final_world.support[b]) << ")";
   out << ")))\n";
   return out.str();
-}
-
-std::optional<bb::GroundAtom> ground(const bb::Plan& plan, const bb::PlanLiteral& literal) {
-  bb::GroundAtom atom{literal.predicate, {}};
-  for (bb::VarId node : literal.args) {
-    const std::optional<bb::ObjectId> value = plan.bindings().value(node);
-    if (!value) return std::nullopt;
-    atom.args.push_back(*value);
-  }
-  return atom;
 }
 
 }  // namespace
@@ -132,7 +123,7 @@ std::unique_ptr<DetectionPlan> make_detection_plan(std::size_t steps, unsigned s
   const auto support = [&](bb::StepId step) {
     const std::span<const bb::PlanLiteral> needed = plan.preconditions(step);
     for (std::uint32_t i = 0; i < needed.size(); ++i) {
-      const auto found = achiever.find(*ground(plan, needed[i]));
+      const auto found = achiever.find(*bb::ground_literal(plan, needed[i]));
       if (found == achiever.end() ||
           !plan.add_range(found->second.first, found->second.second, step, i))
         throw std::logic_error("the detection plan's sequence is not valid");
@@ -147,7 +138,7 @@ std::unique_ptr<DetectionPlan> make_detection_plan(std::size_t steps, unsigned s
     support(step);
     const std::span<const bb::PlanLiteral> effects = plan.effects(step);
     for (std::uint32_t e = 0; e < effects.size(); ++e) {
-      const bb::GroundAtom atom = *ground(plan, effects[e]);
+      const bb::GroundAtom atom = *bb::ground_literal(plan, effects[e]);
       if (effects[e].positive) {
         achiever[atom] = {step, e};
       } else {
@@ -162,7 +153,7 @@ std::unique_ptr<DetectionPlan> make_detection_plan(std::size_t steps, unsigned s
   std::vector<std::pair<bb::StepId, bb::StepId>> threat_orders;
   for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
     const bb::Range range = plan.range(r);
-    const auto found = deleters.find(*ground(plan, plan.consumed_literal(r)));
+    const auto found = deleters.find(*bb::ground_literal(plan, plan.consumed_literal(r)));
     if (found == deleters.end()) continue;
     for (bb::StepId d : found->second) {
       if (d == range.producer || d == range.consumer ||

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <optional>
 
+#include "blackboard/ground_literal.h"
+
 namespace ipem::conformance {
 namespace {
 
@@ -159,29 +161,21 @@ void ranges(const bb::Plan& plan, Changes& out) {
   }
 }
 
-std::optional<bb::GroundAtom> ground(const bb::Plan& plan, const bb::PlanLiteral& literal) {
-  bb::GroundAtom atom{literal.predicate, {}};
-  for (bb::VarId node : literal.args) {
-    const std::optional<bb::ObjectId> value = plan.bindings().value(node);
-    if (!value) return std::nullopt;
-    atom.args.push_back(*value);
-  }
-  return atom;
-}
-
 void world(const bb::Plan& plan, Changes& out) {
   std::vector<bb::GroundAtom> facts;
   // The atom a closed-world range relies on being absent, an effect some
   // step predicts, and a fact of the CWD with its first object changed.
   for (bb::RangeId r : plan.ranges_produced_by(bb::kBeginStep))
     if (plan.closed_world(r))
-      if (auto atom = ground(plan, plan.consumed_literal(r)); atom && !plan.in_cwd(*atom)) {
+      if (auto atom = bb::ground_literal(plan, plan.consumed_literal(r));
+          atom && !plan.in_cwd(*atom)) {
         facts.push_back(*atom);
         break;
       }
   for (bb::StepId step : inner_steps(plan)) {
     for (const bb::PlanLiteral& effect : plan.effects(step))
-      if (auto atom = ground(plan, effect); effect.positive && atom && !plan.in_cwd(*atom)) {
+      if (auto atom = bb::ground_literal(plan, effect);
+          effect.positive && atom && !plan.in_cwd(*atom)) {
         facts.push_back(*atom);
         break;
       }

@@ -6,6 +6,7 @@
 #include <set>
 #include <utility>
 
+#include "blackboard/ground_literal.h"
 #include "blackboard/pddl/reader.h"
 #include "conformance/conformance.h"  // set_project_domains_dir
 #include "plugins/builtin/builtin_plugins.h"
@@ -72,16 +73,6 @@ class RecordingSource final : public ks::KnowledgeSource {
 
 std::string task_label(const TaskFiles& files) {
   return files.domain.parent_path().filename().string() + "/" + files.problem.filename().string();
-}
-
-std::optional<bb::GroundAtom> ground(const bb::Plan& plan, const bb::PlanLiteral& literal) {
-  bb::GroundAtom atom{literal.predicate, {}};
-  for (bb::VarId arg : literal.args) {
-    const std::optional<bb::ObjectId> value = plan.bindings().value(arg);
-    if (!value) return std::nullopt;
-    atom.args.push_back(*value);
-  }
-  return atom;
 }
 
 // Set by an installed kit's users (conformance.h); a function's static, since
@@ -288,7 +279,7 @@ void SampleSet::generate(std::size_t task_index, const GenerateOptions& options)
   std::vector<RecipeStep> observed = recipe;
   if (timed_out.alive(step)) {
     for (const bb::PlanLiteral& effect : timed_out.effects(step)) {
-      const std::optional<bb::GroundAtom> atom = ground(timed_out, effect);
+      const std::optional<bb::GroundAtom> atom = bb::ground_literal(timed_out, effect);
       if (!atom || effect.positive == timed_out.in_cwd(*atom)) continue;
       RecipeStep change;
       change.kind = effect.positive ? RecipeStep::Kind::kAddFact : RecipeStep::Kind::kRemoveFact;

@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 
+#include "blackboard/ground_literal.h"
 #include "plugins/common/grounding.h"
 #include "plugins/common/method_preconditions.h"
 
@@ -411,15 +412,10 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
 
 std::optional<std::vector<common::GroundGoal>> ground_goals(const bb::Plan& plan) {
   std::vector<common::GroundGoal> goals;
-  const bb::Codesignation& bindings = plan.bindings();
   for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
-    common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
-    for (const bb::VarId arg : goal.args) {
-      const std::optional<bb::ObjectId> object = bindings.value(arg);
-      if (!object) return std::nullopt;
-      ground.atom.args.push_back(*object);
-    }
-    goals.push_back(std::move(ground));
+    std::optional<bb::GroundAtom> atom = bb::ground_literal(plan, goal);
+    if (!atom) return std::nullopt;
+    goals.push_back({std::move(*atom), goal.positive});
   }
   return goals;
 }
