@@ -57,6 +57,8 @@ set(IPEM_SHARED_BENCHMARKS "${PROJECT_SOURCE_DIR}/../shared/benchmarks"
 include(cmake/IpemPlugin.cmake)
 
 add_subdirectory(blackboard)
+add_subdirectory(pddl)
+add_subdirectory(solution)
 add_subdirectory(knowledge_sources)
 add_subdirectory(plugins)
 add_subdirectory(scheduler)

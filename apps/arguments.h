@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "apps/planner.h"
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "scheduler/budget.h"
 
 namespace ipem::apps {

@@ -8,7 +8,7 @@
 
 #include "apps/arguments.h"
 #include "apps/command.h"
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 
 namespace ipem::apps {
 namespace {

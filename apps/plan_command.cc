@@ -21,8 +21,8 @@
 #include "apps/arguments.h"
 #include "apps/command.h"
 #include "apps/planner.h"
-#include "blackboard/pddl/reader.h"
-#include "blackboard/solution/plan_writer.h"
+#include "pddl/reader.h"
+#include "solution/plan_writer.h"
 
 namespace ipem::apps {
 namespace {

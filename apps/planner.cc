@@ -7,11 +7,10 @@
 #include <utility>
 #include <variant>
 
-#include "blackboard/solution/extract.h"
-#include "blackboard/solution/validator.h"
-#include "plugins/common/flaw_classes.h"
-#include "plugins/common/method_preconditions.h"
-#include "plugins/common/threats.h"
+#include "blackboard/method_preconditions.h"
+#include "knowledge_sources/flaw_classes.h"
+#include "solution/extract.h"
+#include "solution/validator.h"
 
 namespace ipem::apps {
 
@@ -36,6 +35,13 @@ SourceSetting split_source_setting(const std::string& setting) {
 
 std::string option_name(const std::string& option) { return option.substr(0, option.find('=')); }
 
+// "a, b, c".
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
 std::string names_of(const ks::Registry& registry, bool strategies) {
   std::string out;
   if (strategies) {
@@ -56,7 +62,7 @@ std::vector<std::uint32_t> chosen_sources(const ks::Registry& registry, const Pl
   if (config.knowledge_sources.empty()) {
     for (std::uint32_t i = 0; i < registry.knowledge_sources().size(); ++i)
       if (purpose == Purpose::kExecution ||
-          !plugins::common::is_execution_class(registry.knowledge_sources()[i].info.flaw_class))
+          !knowledge_sources::is_execution_class(registry.knowledge_sources()[i].info.flaw_class))
         chosen.push_back(i);
   } else {
     for (const std::string& name : config.knowledge_sources) {
@@ -73,43 +79,49 @@ std::vector<std::uint32_t> chosen_sources(const ks::Registry& registry, const Pl
 
 using SourceSettings = std::map<std::string, std::map<std::string, std::string>>;
 
-// The values `given` (settings "source.option=value") assigns to the
-// settings of plugins::common::kConflictReadingSettings, as "setting=value".
-std::vector<std::string> conflict_readings(const std::vector<std::string>& given) {
+// The settings among `given` ("source.option=value") of the options in
+// `agreeing` ("source.option").
+std::vector<std::string> settings_of(const std::vector<std::string>& given,
+                                     const std::vector<std::string>& agreeing) {
   std::vector<std::string> out;
   for (const std::string& setting : given)
-    for (std::string_view coupled : plugins::common::kConflictReadingSettings)
-      if (setting.starts_with(coupled) && setting.size() > coupled.size() &&
-          setting[coupled.size()] == '=')
+    for (const std::string& option : agreeing)
+      if (setting.starts_with(option) && setting.size() > option.size() &&
+          setting[option.size()] == '=')
         out.push_back(setting);
   return out;
 }
 
-// execute must read conflicts as linearize does (plugins/common/threats.h):
-// the user's --ks-option for one of the coupled settings sets them all,
+// Options that declare the same agreement (OptionSpec::agreement, e.g.
+// execute's and linearize's conflict reading, plugins/common/threats.h)
+// take one value: the user's --ks-option for one of them sets them all,
 // else the strategy's does; two different values from the same side are
 // refused, naming both.
-void agree_on_conflict_reading(SourceSettings& settings,
-                               const std::vector<std::string>& required_settings,
-                               const std::vector<std::string>& user_settings) {
-  const std::vector<std::string> from_user = conflict_readings(user_settings);
-  const std::vector<std::string> chosen =
-      from_user.empty() ? conflict_readings(required_settings) : from_user;
-  if (chosen.empty()) return;
-  const auto value_of = [](const std::string& setting) {
-    return setting.substr(setting.find('=') + 1);
-  };
-  for (const std::string& setting : chosen)
-    if (value_of(setting) != value_of(chosen.front()))
-      throw SetupError((from_user.empty() ? "the strategy's settings '" : "--ks-option '") +
-                       chosen.front() + "' and '" + setting +
-                       "' disagree: execute must read conflicts as linearize does (it refuses "
-                       "to start a step involved in a conflict linearize reports); give them "
-                       "one value, or set only one of them and the other follows");
-  for (std::string_view coupled : plugins::common::kConflictReadingSettings) {
-    const SourceSetting s = split_source_setting(std::string(coupled) + "=");
-    settings[s.source][option_name(s.option)] =
-        option_name(s.option) + "=" + value_of(chosen.front());
+void agree(SourceSettings& settings, const ks::Registry& registry,
+           const std::vector<std::string>& required_settings,
+           const std::vector<std::string>& user_settings) {
+  for (const std::string& agreement : registry.agreements()) {
+    const std::vector<std::string> agreeing = registry.agreeing_settings(agreement);
+    const std::vector<std::string> from_user = settings_of(user_settings, agreeing);
+    const std::vector<std::string> chosen =
+        from_user.empty() ? settings_of(required_settings, agreeing) : from_user;
+    if (chosen.empty()) continue;
+    const auto value_of = [](const std::string& setting) {
+      return setting.substr(setting.find('=') + 1);
+    };
+    for (const std::string& setting : chosen)
+      if (value_of(setting) != value_of(chosen.front()))
+        throw SetupError((from_user.empty() ? "the strategy's settings '" : "--ks-option '") +
+                         chosen.front() + "' and '" + setting +
+                         "' disagree: options that agree on '" + agreement + "' (" +
+                         join(agreeing) +
+                         ") take one value in a run; give them one value, or set only one of "
+                         "them and the others follow");
+    for (const std::string& option : agreeing) {
+      const SourceSetting s = split_source_setting(option + "=");
+      settings[s.source][option_name(s.option)] =
+          option_name(s.option) + "=" + value_of(chosen.front());
+    }
   }
 }
 
@@ -131,7 +143,7 @@ std::vector<ks::GuardedKnowledgeSource> configure_sources(
     settings[s.source][option_name(s.option)] = s.option;
   }
 
-  agree_on_conflict_reading(settings, required_settings, config.source_settings);
+  agree(settings, registry, required_settings, config.source_settings);
 
   std::vector<ks::GuardedKnowledgeSource> sources;
   for (std::uint32_t index : chosen_sources(registry, config, purpose)) {
@@ -187,7 +199,7 @@ Assembly assemble(blackboard::PlanningTask& task, const PlannerConfig& config, P
   }
   assembly.strategy = scheduler::StrategyHandle{strategy, strategy_entry.info.name,
                                                 registry.plugin_of(strategy_entry).name};
-  plugins::common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
   assembly.sources =
       configure_sources(registry, config, settings.knowledge_source_settings, purpose);
   return assembly;

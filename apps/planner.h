@@ -15,11 +15,11 @@
 
 #include "blackboard/plan.h"
 #include "blackboard/schema.h"
-#include "blackboard/solution/solution_plan.h"
 #include "knowledge_sources/guard.h"
 #include "knowledge_sources/loader.h"
 #include "knowledge_sources/registry.h"
 #include "scheduler/scheduler.h"
+#include "solution/solution_plan.h"
 
 namespace ipem::apps {
 
@@ -44,7 +44,7 @@ class SetupError : public std::runtime_error {
 };
 
 // Which knowledge sources a run takes when the user names none: planning
-// leaves out those of the execution classes (common::is_execution_class:
+// leaves out those of the execution classes (knowledge_sources::is_execution_class:
 // without a world they have nothing to do, and executing must not start),
 // an executive takes them all.
 enum class Purpose : std::uint8_t { kPlanning, kExecution };

@@ -69,6 +69,12 @@ void print_options(std::ostream& out, const std::vector<ks::OptionSpec>& options
     out << "    " << option.name << " (" << ks::describe_option_type(option) << ", default "
         << (option.default_value.empty() ? "''" : option.default_value) << ")\n";
     print_wrapped(out, option.help, "        ");
+    if (!option.agreement.empty())
+      print_wrapped(out,
+                    "Agrees on '" + option.agreement +
+                        "': every option that does takes one value in a run; setting one sets "
+                        "the others.",
+                    "        ");
   }
 }
 

@@ -9,7 +9,7 @@
 #include "apps/command.h"
 #include "apps/run_scenario.h"
 #include "apps/run_trace.h"
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "sim/scenario.h"
 
 namespace ipem::apps {

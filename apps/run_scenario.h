@@ -14,7 +14,7 @@
 #include "apps/command.h"
 #include "apps/planner.h"
 #include "apps/run_trace.h"
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "scheduler/budget.h"
 #include "scheduler/executive.h"
 

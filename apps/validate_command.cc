@@ -1,5 +1,5 @@
 // `ipem validate DOMAIN PROBLEM PLAN`: check a solution plan independently
-// of the planner (blackboard/solution/validator.h).
+// of the planner (solution/validator.h).
 
 #include <spdlog/spdlog.h>
 
@@ -9,9 +9,9 @@
 
 #include "apps/arguments.h"
 #include "apps/command.h"
-#include "blackboard/pddl/reader.h"
-#include "blackboard/solution/plan_reader.h"
-#include "blackboard/solution/validator.h"
+#include "pddl/reader.h"
+#include "solution/plan_reader.h"
+#include "solution/validator.h"
 
 namespace ipem::apps {
 namespace {

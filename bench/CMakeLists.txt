@@ -16,6 +16,6 @@ add_executable(repair_latency
   repair_latency.cc repair_phases.cc repair_events.cc repair_report.cc
   problem_family.cc blocks_problems.cc logistics_problems.cc depot_problems.cc)
 target_link_libraries(repair_latency PRIVATE
-  ipem_executive ipem_scheduler ipem_sim ipem_pddl ipem_plugins_common
+  ipem_executive ipem_scheduler ipem_sim ipem_pddl ipem_plugins_guides ipem_plugins_common
   ipem_builtin_plugins)
 target_compile_definitions(repair_latency PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

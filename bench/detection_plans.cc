@@ -10,7 +10,7 @@
 #include <string>
 
 #include "blackboard/ground_literal.h"
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
 
 namespace ipem::bench {

@@ -11,10 +11,10 @@
 #include <stdexcept>
 #include <utility>
 
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
+#include "knowledge_sources/flaw_classes.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/flaw_classes.h"
-#include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 
 namespace ipem::bench {
@@ -390,7 +390,7 @@ Run measure(const Planners& planners, const RunConfig& config, const std::string
   Clock::time_point started = Clock::now();
   bb::PlanningTask task =
       pddl::read_strings(domain_text, problem_text, domain_name, stem + ".pddl");
-  plugins::common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
   std::vector<bb::GroundAtom> changed;
   {
     ExecutedRun executed(planners, config, task, options, started, run);
@@ -407,7 +407,7 @@ Run measure(const Planners& planners, const RunConfig& config, const std::string
   started = Clock::now();
   bb::PlanningTask fresh_task =
       pddl::read_strings(domain_text, changed_text, domain_name, stem + "-changed.pddl");
-  plugins::common::prepare_hierarchical_task(fresh_task);
+  blackboard::prepare_hierarchical_task(fresh_task);
   bb::Plan fresh(fresh_task);
   std::unique_ptr<sch::Scheduler> scheduler =
       planners.make(fresh, config.strategy, options.threads);

@@ -2,6 +2,7 @@
 add_library(ipem_blackboard STATIC
   symbols.cc
   schema.cc
+  method_preconditions.cc
   ordering.cc
   codesignation.cc
   events.cc
@@ -17,5 +18,3 @@ add_library(ipem_blackboard STATIC
 )
 target_link_libraries(ipem_blackboard PUBLIC ipem_options Boost::boost)
 
-add_subdirectory(pddl)
-add_subdirectory(solution)

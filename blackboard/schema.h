@@ -1,6 +1,6 @@
 #pragma once
 // The planning domain and problem as the blackboard sees them: a checked,
-// interned model that the PDDL/HDDL reader (blackboard/pddl) produces and
+// interned model that the PDDL/HDDL reader (pddl) produces and
 // every knowledge source reads. Nothing here refers back to source text
 // except the SourceLocation kept for error messages of later stages.
 

@@ -56,7 +56,7 @@ if(NOT TARGET ipem_conformance_gtest)
   list(REMOVE_ITEM IPEM_CONFORMANCE_HEADERS "conformance/gtest.h")
 endif()
 ipem_collect_headers(IPEM_INSTALLED_HEADERS
-  "knowledge_sources/plugin_api.h" "blackboard/pddl/reader.h" ${IPEM_CONFORMANCE_HEADERS})
+  "knowledge_sources/plugin_api.h" "pddl/reader.h" ${IPEM_CONFORMANCE_HEADERS})
 foreach(header IN LISTS IPEM_INSTALLED_HEADERS)
   # Re-run the scan when a header's includes change.
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/${header}")

@@ -7,11 +7,11 @@
 #include <utility>
 
 #include "blackboard/ground_literal.h"
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
 #include "conformance/conformance.h"  // set_project_domains_dir
+#include "knowledge_sources/flaw_classes.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/flaw_classes.h"
-#include "plugins/common/method_preconditions.h"
 #include "scheduler/scheduler.h"
 
 namespace ipem::conformance {
@@ -116,7 +116,7 @@ SampleSet::SampleSet(const std::vector<TaskFiles>& tasks, const GenerateOptions&
     std::unique_ptr<bb::PlanningTask> task;
     try {
       task = std::make_unique<bb::PlanningTask>(pddl::read_files(files.domain, files.problem));
-      plugins::common::prepare_hierarchical_task(*task);
+      blackboard::prepare_hierarchical_task(*task);
       // The plan's constructor refuses what it cannot represent.
       const bb::Plan probe(*task);
     } catch (const std::exception& e) {
@@ -216,7 +216,8 @@ void SampleSet::generate(std::size_t task_index, const GenerateOptions& options)
       break;
     sch::RunStatus status = scheduler.step();
     if (status == sch::RunStatus::kCommitment) {
-      if (scheduler.pending_commitment()->record.flaw_class == plugins::common::kUnexecutedAction) {
+      if (scheduler.pending_commitment()->record.flaw_class ==
+          knowledge_sources::kUnexecutedAction) {
         ready = true;
         break;
       }
@@ -363,7 +364,7 @@ bool SampleSet::add_clobbering_step(std::size_t task_index, const bb::Plan& plan
           if (made) {
             const std::vector<std::string> classes = classes_of(probe);
             made = std::find(classes.begin(), classes.end(),
-                             std::string(plugins::common::kUnresolvedConflict)) != classes.end();
+                             std::string(knowledge_sources::kUnresolvedConflict)) != classes.end();
           }
         }
         std::vector<RecipeStep> kept = std::move(samples_.back().recipe);
@@ -406,7 +407,7 @@ std::vector<std::string> SampleSet::covered_classes() const {
 
 std::vector<std::string> SampleSet::missing_classes() const {
   std::vector<std::string> out;
-  for (std::string_view c : plugins::common::kPaperClassOrder) {
+  for (std::string_view c : knowledge_sources::kPaperClassOrder) {
     const bool seen = std::any_of(samples_.begin(), samples_.end(), [&](const Sample& s) {
       return std::find(s.classes.begin(), s.classes.end(), c) != s.classes.end();
     });

@@ -15,12 +15,12 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/solution/extract.h"
-#include "blackboard/solution/validator.h"
 #include "blackboard/well_formed.h"
 #include "conformance/checks.h"
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "scheduler/scheduler.h"
+#include "solution/extract.h"
+#include "solution/validator.h"
 
 namespace ipem::conformance {
 namespace {
@@ -74,7 +74,7 @@ Run plan_task(const ks::Registry& registry, std::uint32_t index, const SampleSet
   try {
     for (ks::GuardedKnowledgeSource& source :
          ks::make_guarded_knowledge_sources(builtin, settings.knowledge_source_settings))
-      if (!plugins::common::is_execution_class(source.info().flaw_class))
+      if (!knowledge_sources::is_execution_class(source.info().flaw_class))
         sources.push_back(std::move(source));
   } catch (const std::exception& e) {
     run.failure =

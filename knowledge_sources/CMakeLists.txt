@@ -2,6 +2,7 @@
 # options, nothing of the host) and the host's side (registry, loader, guard).
 add_library(ipem_plugin_api STATIC
   options.cc
+  flaw_classes.cc
   knowledge_source.cc
   strategy.cc
   plugin_api.cc

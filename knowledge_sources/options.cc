@@ -123,16 +123,26 @@ std::string_view to_string(OptionType type) {
 }
 
 OptionSpec bool_option(std::string name, bool default_value, std::string help) {
-  return OptionSpec{
-      std::move(name), OptionType::kBool, default_value ? "true" : "false", std::move(help), {},
-      std::nullopt,    std::nullopt};
+  return OptionSpec{std::move(name),
+                    OptionType::kBool,
+                    default_value ? "true" : "false",
+                    std::move(help),
+                    {},
+                    std::nullopt,
+                    std::nullopt,
+                    {}};
 }
 
 OptionSpec int_option(std::string name, std::int64_t default_value, std::string help,
                       std::optional<std::int64_t> minimum, std::optional<std::int64_t> maximum) {
-  OptionSpec spec{
-      std::move(name), OptionType::kInt, std::to_string(default_value), std::move(help), {},
-      std::nullopt,    std::nullopt};
+  OptionSpec spec{std::move(name),
+                  OptionType::kInt,
+                  std::to_string(default_value),
+                  std::move(help),
+                  {},
+                  std::nullopt,
+                  std::nullopt,
+                  {}};
   if (minimum) spec.minimum = static_cast<double>(*minimum);
   if (maximum) spec.maximum = static_cast<double>(*maximum);
   return spec;
@@ -146,20 +156,31 @@ OptionSpec double_option(std::string name, double default_value, std::string hel
                     std::move(help),
                     {},
                     minimum,
-                    maximum};
+                    maximum,
+                    {}};
 }
 
 OptionSpec string_option(std::string name, std::string default_value, std::string help) {
-  return OptionSpec{
-      std::move(name), OptionType::kString, std::move(default_value), std::move(help), {},
-      std::nullopt,    std::nullopt};
+  return OptionSpec{std::move(name),
+                    OptionType::kString,
+                    std::move(default_value),
+                    std::move(help),
+                    {},
+                    std::nullopt,
+                    std::nullopt,
+                    {}};
 }
 
 OptionSpec enum_option(std::string name, std::vector<std::string> choices,
                        std::string default_value, std::string help) {
-  return OptionSpec{std::move(name), OptionType::kEnum,  std::move(default_value),
-                    std::move(help), std::move(choices), std::nullopt,
-                    std::nullopt};
+  return OptionSpec{std::move(name),
+                    OptionType::kEnum,
+                    std::move(default_value),
+                    std::move(help),
+                    std::move(choices),
+                    std::nullopt,
+                    std::nullopt,
+                    {}};
 }
 
 std::string describe_option_type(const OptionSpec& spec) {
@@ -189,7 +210,15 @@ std::optional<std::string> check_option_spec(const OptionSpec& spec) {
     return option + "minimum is above maximum";
   const Parsed parsed = parse_value(spec, spec.default_value);
   if (!parsed.value) return option + "bad default: " + parsed.reason;
+  if (!spec.agreement.empty() && !valid_name(spec.agreement))
+    return option + "agreement " + in_quotes(spec.agreement) +
+           " must be letters, digits, '-' and '_'";
   return std::nullopt;
+}
+
+OptionSpec agreeing(OptionSpec spec, std::string agreement) {
+  spec.agreement = std::move(agreement);
+  return spec;
 }
 
 OptionValues OptionValues::parse(std::string_view owner, std::span<const OptionSpec> specs,

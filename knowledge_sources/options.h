@@ -34,9 +34,21 @@ struct OptionSpec {
   std::vector<std::string> choices;  // kEnum only
   std::optional<double> minimum;     // kInt, kDouble only
   std::optional<double> maximum;
+  // Non-empty for a setting several knowledge sources must read alike
+  // (e.g. "conflict-reading": execute refuses to start a step in a conflict
+  // as linearize defines it). In a run, every option of the loaded sources
+  // with the same agreement takes one value: a host given one of them sets
+  // the others alike and refuses values that disagree
+  // (Registry::agreeing_settings). Options that agree must have the same
+  // type and choices; the registry refuses a plugin whose do not.
+  std::string agreement;
 
   friend bool operator==(const OptionSpec&, const OptionSpec&) = default;
 };
+
+// `spec` with `agreement` set, for declarations:
+// agreeing(enum_option("codesignation", ...), "conflict-reading").
+OptionSpec agreeing(OptionSpec spec, std::string agreement);
 
 // Shorthands for plugin authors.
 OptionSpec bool_option(std::string name, bool default_value, std::string help);

@@ -154,6 +154,7 @@ void Registry::register_plugin(const PluginInfo& info, LibraryHandle library, st
     for (std::size_t j = 0; j < i; ++j)
       if (staged.knowledge_sources[j].first.name == ks.name)
         throw RegistrationError(what + " is registered twice");
+    check_agreements(ks, what, i, staged.knowledge_sources);
   }
   for (std::size_t i = 0; i < staged.strategies.size(); ++i) {
     const auto& [strategy, factory] = staged.strategies[i];
@@ -173,6 +174,47 @@ void Registry::register_plugin(const PluginInfo& info, LibraryHandle library, st
     knowledge_sources_.push_back({library, std::move(ks), std::move(factory), plugin});
   for (auto& [strategy, factory] : staged.strategies)
     strategies_.push_back({library, std::move(strategy), std::move(factory), plugin});
+}
+
+void Registry::check_agreements(
+    const KnowledgeSourceInfo& source, const std::string& what, std::size_t staged_index,
+    const std::vector<std::pair<KnowledgeSourceInfo, KnowledgeSourceFactory>>& staged) const {
+  // Options that must take one value must accept the same values.
+  const auto compare = [&](const OptionSpec& mine, const KnowledgeSourceInfo& other_source,
+                           const OptionSpec& other) {
+    if (other.agreement != mine.agreement) return;
+    if (other.type != mine.type || other.choices != mine.choices)
+      throw RegistrationError(what + ": option " + in_quotes(mine.name) + " agrees on " +
+                              in_quotes(mine.agreement) + " with " +
+                              in_quotes(other_source.name + "." + other.name) +
+                              ", but its type or choices differ");
+  };
+  for (const OptionSpec& mine : source.options) {
+    if (mine.agreement.empty()) continue;
+    for (const KnowledgeSourceEntry& entry : knowledge_sources_)
+      for (const OptionSpec& other : entry.info.options) compare(mine, entry.info, other);
+    for (std::size_t j = 0; j < staged_index; ++j)
+      for (const OptionSpec& other : staged[j].first.options) compare(mine, staged[j].first, other);
+  }
+}
+
+std::vector<std::string> Registry::agreements() const {
+  std::vector<std::string> out;
+  for (const KnowledgeSourceEntry& entry : knowledge_sources_)
+    for (const OptionSpec& option : entry.info.options)
+      if (!option.agreement.empty() &&
+          std::find(out.begin(), out.end(), option.agreement) == out.end())
+        out.push_back(option.agreement);
+  return out;
+}
+
+std::vector<std::string> Registry::agreeing_settings(std::string_view agreement) const {
+  std::vector<std::string> out;
+  for (const KnowledgeSourceEntry& entry : knowledge_sources_)
+    for (const OptionSpec& option : entry.info.options)
+      if (!agreement.empty() && option.agreement == agreement)
+        out.push_back(entry.info.name + "." + option.name);
+  return out;
 }
 
 std::optional<std::uint32_t> Registry::find_knowledge_source(std::string_view name) const {

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "knowledge_sources/plugin_api.h"
@@ -97,12 +98,23 @@ class Registry {
   std::shared_ptr<Strategy> create_strategy(std::uint32_t index,
                                             std::span<const std::string> settings = {}) const;
 
+  // The agreements (OptionSpec::agreement) the knowledge sources' options
+  // declare, each once, in registration order; and the options of one, as
+  // "source.option", in registration order. A host sets them alike.
+  std::vector<std::string> agreements() const;
+  std::vector<std::string> agreeing_settings(std::string_view agreement) const;
+
   // "knowledge source 'x' (plugin 'y')": how messages name a component.
   std::string describe(const KnowledgeSourceEntry& entry) const;
   std::string describe(const StrategyEntry& entry) const;
 
  private:
   void register_plugin(const PluginInfo& info, LibraryHandle library, std::string origin);
+  // Refuses `source` (staged as staged[staged_index]) when an option agrees
+  // with one, registered or staged before it, of another type or choices.
+  void check_agreements(
+      const KnowledgeSourceInfo& source, const std::string& what, std::size_t staged_index,
+      const std::vector<std::pair<KnowledgeSourceInfo, KnowledgeSourceFactory>>& staged) const;
 
   // Declared first so it is destroyed last: the entries below hold
   // std::functions and strings whose code lives in these libraries.

@@ -3,6 +3,8 @@
 # lib/ipem/plugins and a static library for unit tests), the strategies, and
 # the small library they and the planner share.
 add_subdirectory(common)
+add_subdirectory(heuristics)
+add_subdirectory(guides)
 add_subdirectory(reduce)
 add_subdirectory(linearize)
 add_subdirectory(expand)

@@ -10,10 +10,10 @@
 #include <utility>
 #include <vector>
 
-#include "blackboard/pddl/diagnostic.h"
-#include "blackboard/pddl/lexer.h"
-#include "blackboard/pddl/reader.h"
-#include "blackboard/pddl/sexpr.h"
+#include "pddl/diagnostic.h"
+#include "pddl/lexer.h"
+#include "pddl/reader.h"
+#include "pddl/sexpr.h"
 #include "sim/scenario_syntax.h"
 
 namespace ipem::sim {

@@ -21,8 +21,8 @@
 #include <string>
 #include <string_view>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/schema.h"
+#include "pddl/reader.h"
 #include "sim/effector.h"
 #include "sim/settings.h"
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <utility>
 
-#include "blackboard/pddl/diagnostic.h"
+#include "pddl/diagnostic.h"
 
 namespace ipem::sim::scenario_syntax {
 

@@ -3,7 +3,7 @@
 // numbers, `:keyword value...` options, names resolved against the task, and
 // literals, both ground (events, side effects) and "as written" in an action
 // schema (delays, failure effects). Internal to the scenario reader; the PDDL
-// reader's own helpers (blackboard/pddl/syntax.h) are internal to it, so the
+// reader's own helpers (pddl/syntax.h) are internal to it, so the
 // few this reader needs are restated here rather than reached into.
 
 #include <cstddef>
@@ -13,8 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "blackboard/pddl/sexpr.h"
 #include "blackboard/schema.h"
+#include "pddl/sexpr.h"
 #include "sim/effector.h"
 #include "sim/world.h"
 

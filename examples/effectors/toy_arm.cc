@@ -29,11 +29,11 @@
 #include <utility>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
 #include "knowledge_sources/guard.h"
 #include "knowledge_sources/registry.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "sim/effector.h"
 
@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
   }
   try {
     bb::PlanningTask task = ipem::pddl::read_files(domain, problem);
-    ipem::plugins::common::prepare_hierarchical_task(task);
+    ipem::blackboard::prepare_hierarchical_task(task);
 
     // The planner: the built-in knowledge sources and the default strategy,
     // linked statically (the `ipem` command loads the same as plugins).

@@ -7,13 +7,13 @@
 #include <string_view>
 #include <vector>
 
+#include "blackboard/method_preconditions.h"
 #include "plugins/best_first/guide_keeper.h"
 #include "plugins/best_first/plan_guide.h"
-#include "plugins/common/flaw_classes.h"
-#include "plugins/common/heuristics.h"
+#include "plugins/common/builtin_flaws.h"
 #include "plugins/common/literal_match.h"
-#include "plugins/common/method_preconditions.h"
-#include "plugins/common/relaxed_plan.h"
+#include "plugins/heuristics/heuristics.h"
+#include "plugins/heuristics/relaxed_plan.h"
 
 namespace ipem::plugins::best_first {
 
@@ -29,9 +29,9 @@ enum class OpenConditionHeuristic { kAdd, kRelaxedPlan };
 
 // Tie-break order of the built-in classes after the fix count.
 int class_order(std::string_view flaw_class) {
-  if (flaw_class == common::kUnresolvedConflict) return 0;
-  if (flaw_class == common::kUnsupportedPrecondition) return 1;
-  if (flaw_class == common::kUnexpandedAction) return 2;
+  if (flaw_class == knowledge_sources::kUnresolvedConflict) return 0;
+  if (flaw_class == knowledge_sources::kUnsupportedPrecondition) return 1;
+  if (flaw_class == knowledge_sources::kUnexpandedAction) return 2;
   return 3;
 }
 
@@ -45,12 +45,13 @@ int class_order(std::string_view flaw_class) {
 // revisited once the planning it may still need is done, so that a range
 // whose consumer is about to be supported afresh is not questioned first.
 int class_tier(std::string_view flaw_class) {
-  if (flaw_class == common::kUnsupportedRange || flaw_class == common::kUnextendedRange ||
-      flaw_class == common::kTimedOutAction)
+  if (flaw_class == knowledge_sources::kUnsupportedRange ||
+      flaw_class == knowledge_sources::kUnextendedRange ||
+      flaw_class == knowledge_sources::kTimedOutAction)
     return 0;
-  if (flaw_class == common::kContestedRange) return 2;
-  if (flaw_class == common::kRedundantAction) return 3;
-  if (flaw_class == common::kUnexecutedAction) return 5;
+  if (flaw_class == knowledge_sources::kContestedRange) return 2;
+  if (flaw_class == knowledge_sources::kRedundantAction) return 3;
+  if (flaw_class == knowledge_sources::kUnexecutedAction) return 5;
   return 1;
 }
 // Planning work deferred behind the excisions (see BestFirst::tier_of).
@@ -94,9 +95,9 @@ class BestFirst final : public ks::Strategy {
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
     const std::string_view flaw_class = task.flaw_class();
     if (common::awaits_sensing(plan, task)) return false;
-    if (flaw_class == common::kUnsupportedPrecondition)
+    if (flaw_class == knowledge_sources::kUnsupportedPrecondition)
       return !common::awaits_expansion(plan, task.flaw(), hold_below_any_compound_);
-    if (flaw_class == common::kUnresolvedConflict && postpone_possible_conflicts_)
+    if (flaw_class == knowledge_sources::kUnresolvedConflict && postpone_possible_conflicts_)
       return !common::conflict_is_possible_only(plan, task.flaw());
     return true;
   }
@@ -108,7 +109,8 @@ class BestFirst final : public ks::Strategy {
     // The world's repairs in the paper's order: a range is extended to what
     // an execution achieved before the execution's step is excised.
     if (a_tier == 0 && a.flaw_class() != b.flaw_class())
-      return common::paper_class_rank(a.flaw_class()) < common::paper_class_rank(b.flaw_class());
+      return knowledge_sources::paper_class_rank(a.flaw_class()) <
+             knowledge_sources::paper_class_rank(b.flaw_class());
     const std::size_t a_fixes = a.fix_count(), b_fixes = b.fix_count();
     // Dead ends and forced flaws first under both selections.
     const int a_forced = a_fixes == 0 ? 0 : a_fixes == 1 ? 1 : 2;
@@ -119,7 +121,8 @@ class BestFirst final : public ks::Strategy {
     // compounds necessarily before it first. Preconditions of earlier
     // methods become checkable before later methods are chosen blindly,
     // which for totally ordered networks is what progression search gains.
-    if (earliest_expansion_ && a_class == b_class && a.flaw_class() == common::kUnexpandedAction) {
+    if (earliest_expansion_ && a_class == b_class &&
+        a.flaw_class() == knowledge_sources::kUnexpandedAction) {
       const std::size_t a_before = compounds_before(plan, a.flaw().key[0]);
       const std::size_t b_before = compounds_before(plan, b.flaw().key[0]);
       if (a_before != b_before) return a_before < b_before;
@@ -135,7 +138,7 @@ class BestFirst final : public ks::Strategy {
 
   double evaluate(const bb::Plan& plan,
                   std::span<const ks::AgendaEntry* const> agenda) const override {
-    const common::TaskHeuristics& heuristics = tables(plan.task());
+    const heuristics::TaskHeuristics& heuristics = tables(plan.task());
     const bb::Domain& domain = plan.domain();
     const bool hierarchical = plan.problem().has_htn;
     double g = 0;
@@ -143,7 +146,7 @@ class BestFirst final : public ks::Strategy {
       if (plan.expanded(s))
         g += 1;
       else if (plan.alive(s) && plan.kind(s) == bb::StepKind::kPrimitive &&
-               !common::is_synthetic_action(domain, plan.schema(s)))
+               !blackboard::is_synthetic_action(domain, plan.schema(s)))
         g += 1;
     }
     // A plan that follows the guide is worth the guide steps still missing;
@@ -158,7 +161,9 @@ class BestFirst final : public ks::Strategy {
         // guide agrees with beats taking it back to make it again.
         if (guide->adapted())
           for (const ks::AgendaEntry* task : agenda)
-            value += task->flaw_class() == common::kUnsupportedPrecondition ? kOpenConditionTie : 0;
+            value += task->flaw_class() == knowledge_sources::kUnsupportedPrecondition
+                         ? kOpenConditionTie
+                         : 0;
         return value;
       }
       penalty = kOffGuidePenalty;
@@ -168,7 +173,7 @@ class BestFirst final : public ks::Strategy {
     double h = 0;
     for (const ks::AgendaEntry* task : agenda) {
       const std::string_view flaw_class = task->flaw_class();
-      if (flaw_class == common::kUnsupportedPrecondition) {
+      if (flaw_class == knowledge_sources::kUnsupportedPrecondition) {
         const bb::StepId consumer = common::precondition_consumer(task->flaw());
         const std::uint32_t index = task->flaw().key[1];
         if (consumer >= plan.step_count() || index >= plan.preconditions(consumer).size()) {
@@ -179,7 +184,7 @@ class BestFirst final : public ks::Strategy {
         if (relaxed_plan && literal.positive) {
           // The atom the relaxed plan will start from; its own h_add tells
           // dead ends and conditions already true in init, as below.
-          const std::optional<common::ReachedAtom> atom =
+          const std::optional<heuristics::ReachedAtom> atom =
               heuristics.relaxed.cheapest_atom(plan, literal);
           if (!atom) return ks::kDeadEnd;
           if (heuristics.relaxed.cost(*atom) > 0 && !(reuse_ && reusable(plan, consumer, literal)))
@@ -194,20 +199,20 @@ class BestFirst final : public ks::Strategy {
           h += 1;
         else if (cost > 0 && !(reuse_ && reusable(plan, consumer, literal)))
           h += cost;
-      } else if (flaw_class == common::kUnexpandedAction) {
+      } else if (flaw_class == knowledge_sources::kUnexpandedAction) {
         const bb::StepId step = task->flaw().key[0];
         if (step >= plan.step_count()) continue;
         const double cost = heuristics.decomposition.min_primitive_steps(plan.schema(step));
         if (std::isinf(cost)) return ks::kDeadEnd;
         h += cost;
-      } else if (flaw_class != common::kUnresolvedConflict &&
-                 flaw_class != common::kContestedRange) {
+      } else if (flaw_class != knowledge_sources::kUnresolvedConflict &&
+                 flaw_class != knowledge_sources::kContestedRange) {
         h += 1;
       }
     }
     if (!relaxed_plan_goals_.empty())
-      h +=
-          common::relaxed_plan_cost(heuristics.relaxed, relaxed_plan_goals_, relaxed_plan_scratch_);
+      h += heuristics::relaxed_plan_cost(heuristics.relaxed, relaxed_plan_goals_,
+                                         relaxed_plan_scratch_);
     return penalty + g + (hierarchical ? htn_weight_ : weight_) * h;
   }
 
@@ -233,10 +238,10 @@ class BestFirst final : public ks::Strategy {
     if (tier != 1) return tier;
     const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
     const bool adapted = guide != nullptr && guide->adapted();
-    if (task.flaw_class() == common::kUnsupportedPrecondition)
+    if (task.flaw_class() == knowledge_sources::kUnsupportedPrecondition)
       return adapted && guide->drops(common::precondition_consumer(task.flaw())) ? kDeferredTier
                                                                                  : tier;
-    if (task.flaw_class() != common::kUnresolvedConflict) return tier;
+    if (task.flaw_class() != knowledge_sources::kUnresolvedConflict) return tier;
     const bb::RangeId range = task.flaw().key[2];
     if (!plan.range_alive(range)) return tier;
     if (adapted &&
@@ -249,8 +254,8 @@ class BestFirst final : public ks::Strategy {
     return tier;
   }
 
-  static common::ForwardSearchLimits guide_limits(const ks::OptionValues& options) {
-    common::ForwardSearchLimits limits;
+  static guides::ForwardSearchLimits guide_limits(const ks::OptionValues& options) {
+    guides::ForwardSearchLimits limits;
     limits.max_expansions = static_cast<std::size_t>(options.get_int("guide-expansions"));
     limits.improvement_expansions =
         static_cast<std::size_t>(options.get_int("guide-improvement-expansions"));
@@ -291,9 +296,9 @@ class BestFirst final : public ks::Strategy {
   // The tables of the task being planned, looked up once per task since the
   // shared cache takes a lock. The scheduler calls a strategy from its
   // control loop's thread only.
-  const common::TaskHeuristics& tables(const bb::PlanningTask& task) const {
+  const heuristics::TaskHeuristics& tables(const bb::PlanningTask& task) const {
     if (!heuristics_ || current_task_ != &task) {
-      heuristics_ = common::shared_heuristics(task);
+      heuristics_ = heuristics::shared_heuristics(task);
       current_task_ = &task;
     }
     return *heuristics_;
@@ -311,11 +316,11 @@ class BestFirst final : public ks::Strategy {
   bool use_guide_;
   // The guide over the run: searched, adapted after root changes.
   mutable GuideKeeper guides_;
-  mutable std::shared_ptr<const common::TaskHeuristics> heuristics_;
+  mutable std::shared_ptr<const heuristics::TaskHeuristics> heuristics_;
   mutable const bb::PlanningTask* current_task_ = nullptr;
   // evaluate's working memory, kept across calls (same thread, see tables).
-  mutable std::vector<common::ReachedAtom> relaxed_plan_goals_;
-  mutable common::RelaxedPlanScratch relaxed_plan_scratch_;
+  mutable std::vector<heuristics::ReachedAtom> relaxed_plan_goals_;
+  mutable heuristics::RelaxedPlanScratch relaxed_plan_scratch_;
 };
 
 }  // namespace

@@ -13,8 +13,8 @@
 // Guide (`guide=state-space`, the default): before the first plan is
 // rated, a search in the state space from the CWD looks for one plan: for
 // PDDL greedy best-first search on h_FF with helpful actions
-// (common::forward_search), for HDDL progression search over states and
-// task networks (common::htn_search), both within `guide-expansions`
+// (guides::forward_search), for HDDL progression search over states and
+// task networks (guides::htn_search), both within `guide-expansions`
 // states. Partial plans that follow it (plan_guide.h: the guide's causal
 // links, and for HDDL its methods) are rated by the work they still lack
 // and come first; all others keep the rating below plus a constant above
@@ -31,7 +31,7 @@
 //                             open conditions together are priced as the
 //                             number of distinct ground actions of one
 //                             relaxed plan for them (RePOP, FF: a shared
-//                             subgoal counts once; common::relaxed_plan.h);
+//                             subgoal counts once; heuristics/relaxed_plan.h);
 //                             with `heuristic=add` each costs its h_add
 //                             under the plan's bindings (VHPOP's ADD). An
 //                             open condition some live step possibly before

@@ -24,7 +24,7 @@ GuideKeeper::Key GuideKeeper::key_of(const bb::Plan& plan) {
   return Key{&plan.task(), plan.cwd_slot_count(), plan.world_epoch()};
 }
 
-common::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
+guides::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
   const bb::Problem& problem = plan.problem();
   if (problem.has_htn) return nullptr;
   if (space_task_ != &plan.task()) {
@@ -40,10 +40,10 @@ common::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
     space_ = space_->extended_by(cwd);
   } else if (!space_failed_) {
     if (!problem.goal_parameters.empty()) {
-      const common::LiftedGoal goal{problem.goal_parameters, &problem.goal};
-      space_ = common::SearchSpace::build(plan.task(), cwd, {}, &goal);
-    } else if (const std::optional<std::vector<common::GroundGoal>> goals = ground_goals(plan)) {
-      space_ = common::SearchSpace::build(plan.task(), cwd, *goals);
+      const guides::LiftedGoal goal{problem.goal_parameters, &problem.goal};
+      space_ = guides::SearchSpace::build(plan.task(), cwd, {}, &goal);
+    } else if (const std::optional<std::vector<guides::GroundGoal>> goals = ground_goals(plan)) {
+      space_ = guides::SearchSpace::build(plan.task(), cwd, *goals);
     }
   }
   // A goal unreachable from every state seen, or goals with no ground form.
@@ -53,17 +53,17 @@ common::SearchSpace* GuideKeeper::space_for(const bb::Plan& plan) {
 
 std::optional<PlanGuide> GuideKeeper::search(const bb::Plan& plan) {
   ++statistics_.searched;
-  common::SearchSpace* space = space_for(plan);
+  guides::SearchSpace* space = space_for(plan);
   if (space == nullptr) return make_plan_guide(plan, limits_);
-  common::ForwardSearchResult found = space->plan(space->state(cwd_atoms(plan)), limits_);
-  if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+  guides::ForwardSearchResult found = space->plan(space->state(cwd_atoms(plan)), limits_);
+  if (found.outcome != guides::ForwardSearchResult::Outcome::kFound) return std::nullopt;
   if (!plan.problem().goal_parameters.empty())
     return PlanGuide(plan, std::move(found.plan), std::move(found.goal_binding));
   return PlanGuide(plan, std::move(found.plan));
 }
 
 std::optional<PlanGuide> GuideKeeper::adapt(const bb::Plan& plan) {
-  common::SearchSpace* space = space_for(plan);
+  guides::SearchSpace* space = space_for(plan);
   if (space == nullptr) return std::nullopt;
   // What the guide the plan followed said of its steps: their order and
   // objects, for what the plan's own orders and bindings leave open.

@@ -5,7 +5,7 @@
 //   - From scratch (no step to keep yet), and whenever the CWD has changed
 //     with no root change to say from which plan (a fresh start), the guide
 //     is searched in the state space: greedy h_FF search for PDDL
-//     (SearchSpace), progression for HDDL (common::htn_search).
+//     (SearchSpace), progression for HDDL (guides::htn_search).
 //   - After a commitment or a change of the world (Strategy::new_root), a
 //     PDDL guide is adapted from the root plan itself (plan_adaptation.h):
 //     the steps still to come, executing ones first, replayed from the new
@@ -30,14 +30,14 @@
 #include "knowledge_sources/strategy.h"
 #include "plugins/best_first/plan_adaptation.h"
 #include "plugins/best_first/plan_guide.h"
-#include "plugins/common/forward_search.h"
-#include "plugins/common/search_space.h"
+#include "plugins/guides/forward_search.h"
+#include "plugins/guides/search_space.h"
 
 namespace ipem::plugins::best_first {
 
 class GuideKeeper {
  public:
-  GuideKeeper(common::ForwardSearchLimits limits, AdaptationLimits adaptation)
+  GuideKeeper(guides::ForwardSearchLimits limits, AdaptationLimits adaptation)
       : limits_(limits), adaptation_(adaptation) {}
 
   void set_deadline(std::optional<std::chrono::steady_clock::time_point> deadline) {
@@ -73,7 +73,7 @@ class GuideKeeper {
   // The task's search space, covering the plan's CWD; nullptr when the
   // task has no ground goals to search for (an HTN problem, a goal argument
   // left open) or a goal is unreachable.
-  common::SearchSpace* space_for(const blackboard::Plan& plan);
+  guides::SearchSpace* space_for(const blackboard::Plan& plan);
   std::optional<PlanGuide> search(const blackboard::Plan& plan);
   // The plan's steps still to come and their states: what an adaptation
   // depends on besides the CWD (orders and bindings follow from them).
@@ -82,12 +82,12 @@ class GuideKeeper {
   std::optional<PlanGuide> adapt(const blackboard::Plan& plan);
   void adapt_now(const blackboard::Plan& plan, bool world_changed);
 
-  common::ForwardSearchLimits limits_;
+  guides::ForwardSearchLimits limits_;
   AdaptationLimits adaptation_;
   std::optional<Key> key_;
   std::optional<PlanGuide> guide_;
   StepsToCome adapted_for_;  // steps_to_come of the plan guide_ was adapted from
-  std::unique_ptr<common::SearchSpace> space_;
+  std::unique_ptr<guides::SearchSpace> space_;
   const blackboard::PlanningTask* space_task_ = nullptr;
   bool space_failed_ = false;  // no space for space_task_ (see space_for)
   Statistics statistics_;

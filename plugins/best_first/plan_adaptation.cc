@@ -9,8 +9,8 @@
 namespace ipem::plugins::best_first {
 
 namespace bb = ipem::blackboard;
-namespace gs = ipem::plugins::common::ground;
-using common::GroundStep;
+namespace gs = ipem::plugins::guides::ground;
+using guides::GroundStep;
 
 namespace {
 
@@ -18,7 +18,7 @@ namespace {
 // far the steps apply, and what could mend them where they stop.
 class Replay {
  public:
-  Replay(const common::SearchSpace& space, replay::Grounding grounding, const gs::State& start)
+  Replay(const guides::SearchSpace& space, replay::Grounding grounding, const gs::State& start)
       : space_(space),
         task_(space.ground()),
         g_(std::move(grounding)),
@@ -71,7 +71,7 @@ class Replay {
   // begin < k puts the bridge in earlier (the steps from there on replayed
   // after it), end > k drops steps the bridge makes unnecessary; first the
   // largest window the world has closed already (an empty bridge).
-  std::vector<Window> windows(common::SearchSpace& space, std::size_t extra) const {
+  std::vector<Window> windows(guides::SearchSpace& space, std::size_t extra) const {
     std::vector<Window> out;
     const std::size_t k = failure_, first = g_.remaining.executing;
     for (std::size_t end = n_ + 1; end-- > k + 1;)
@@ -94,8 +94,8 @@ class Replay {
   }
 
   std::optional<std::vector<std::uint32_t>> bridge(
-      common::SearchSpace& space, const Window& w,
-      const common::ForwardSearchLimits& limits) const {
+      guides::SearchSpace& space, const Window& w,
+      const guides::ForwardSearchLimits& limits) const {
     if (w.h == 0 && need_.satisfied(w.end, state_before(w.begin)))
       return std::vector<std::uint32_t>{};
     return space.bridge(state_before(w.begin), need_.goals(task_, w.end), limits);
@@ -113,14 +113,14 @@ class Replay {
   }
 
   // Everything after the steps that still apply planned again.
-  std::optional<AdaptedSequence> replanned_tail(common::SearchSpace& space,
-                                                const common::ForwardSearchLimits& limits,
+  std::optional<AdaptedSequence> replanned_tail(guides::SearchSpace& space,
+                                                const guides::ForwardSearchLimits& limits,
                                                 bool ground_goal) const {
     const gs::State& state = before_.back();
     std::vector<GroundStep> rest;
     if (ground_goal) {
-      common::ForwardSearchResult found = space.plan(state, limits);
-      if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+      guides::ForwardSearchResult found = space.plan(state, limits);
+      if (found.outcome != guides::ForwardSearchResult::Outcome::kFound) return std::nullopt;
       rest = std::move(found.plan);
     } else {
       // Towards END's goals as the plan binds them, which for a goal with
@@ -135,10 +135,10 @@ class Replay {
 
   // A plan from what the executing steps will leave, onto which the steps
   // to come are mapped where they agree.
-  std::optional<AdaptedSequence> replanned(common::SearchSpace& space,
-                                           const common::ForwardSearchLimits& limits) const {
-    common::ForwardSearchResult fresh = space.plan(expected_, limits);
-    if (fresh.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+  std::optional<AdaptedSequence> replanned(guides::SearchSpace& space,
+                                           const guides::ForwardSearchLimits& limits) const {
+    guides::ForwardSearchResult fresh = space.plan(expected_, limits);
+    if (fresh.outcome != guides::ForwardSearchResult::Outcome::kFound) return std::nullopt;
     AdaptedSequence mapped = replay::map_onto(g_.remaining, std::move(fresh.plan));
     mapped.goals = g_.goals;
     return mapped;
@@ -208,7 +208,7 @@ class Replay {
   }
   std::size_t first() const { return g_.remaining.executing; }
 
-  const common::SearchSpace& space_;
+  const guides::SearchSpace& space_;
   const gs::GroundTask& task_;
   replay::Grounding g_;
   std::size_t n_;
@@ -248,7 +248,7 @@ std::vector<bb::GroundAtom> atoms_to_expect(const bb::Plan& plan) {
   return atoms;
 }
 
-std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSpace& space,
+std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSpace& space,
                                           std::span<const std::vector<bb::ObjectId>> hint,
                                           std::span<const std::int64_t> order_hint,
                                           const AdaptationLimits& limits) {
@@ -299,7 +299,7 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, common::SearchSp
     // A bridge is short; a search that runs long is after goals the state
     // cannot reach (the weakest precondition of a suffix may hold atoms no
     // state holds together), so its budget grows with the estimate only.
-    common::ForwardSearchLimits bridge_limits = limits.replan;
+    guides::ForwardSearchLimits bridge_limits = limits.replan;
     const std::size_t scale = (candidate.window.h + 1) * (candidate.window.h + 1);
     bridge_limits.max_expansions = std::min(limits.bridge_expansions, 16 * scale + 16);
     // Improving a bridge is worth a quarter of what finding one may cost.

@@ -37,20 +37,20 @@
 #include <vector>
 
 #include "blackboard/plan.h"
-#include "plugins/common/forward_search.h"
-#include "plugins/common/search_space.h"
+#include "plugins/guides/forward_search.h"
+#include "plugins/guides/search_space.h"
 
 namespace ipem::plugins::best_first {
 
 struct AdaptedSequence {
-  std::vector<common::GroundStep> steps;
+  std::vector<guides::GroundStep> steps;
   // Per element of `steps`: the plan step it keeps, or kNoStep for a new one.
   std::vector<blackboard::StepId> plan_steps;
   // The plan's steps still to come that the sequence leaves out, ascending.
   std::vector<blackboard::StepId> dropped;
   // END's preconditions as the sequence reaches them (a goal with
   // variables takes the objects the replay chose), in END's order.
-  std::vector<common::GroundGoal> goals;
+  std::vector<guides::GroundGoal> goals;
   // How the old sequence was mended.
   enum class Repair : std::uint8_t {
     kNone,       // it still applies and reaches the goals as it is
@@ -68,7 +68,7 @@ struct AdaptationLimits {
   // Windows tried past the first failing step, besides the one to the end.
   std::size_t extra_windows = 4;
   // The search of the window to the end (the rest planned again).
-  common::ForwardSearchLimits replan;
+  guides::ForwardSearchLimits replan;
 };
 
 // `hint`, when not empty: per plan step id, an object per argument that a
@@ -77,7 +77,7 @@ struct AdaptationLimits {
 // guide (-1 for none), the tie-break among steps the orders leave free.
 // The space must cover the plan's CWD. Nullopt when the plan cannot be
 // adapted (an HTN plan, a goal argument left open) or no plan is found.
-std::optional<AdaptedSequence> adapt_plan(const blackboard::Plan& plan, common::SearchSpace& space,
+std::optional<AdaptedSequence> adapt_plan(const blackboard::Plan& plan, guides::SearchSpace& space,
                                           std::span<const std::vector<blackboard::ObjectId>> hint,
                                           std::span<const std::int64_t> order_hint,
                                           const AdaptationLimits& limits);

@@ -5,8 +5,8 @@
 #include <utility>
 
 #include "blackboard/ground_literal.h"
+#include "blackboard/method_preconditions.h"
 #include "plugins/common/grounding.h"
-#include "plugins/common/method_preconditions.h"
 
 namespace ipem::plugins::best_first {
 
@@ -28,7 +28,7 @@ std::uint32_t achiever_of(const bb::GroundAtom& atom, bool positive,
 
 }  // namespace
 
-PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<common::GroundStep> sequence,
+PlanGuide::PlanGuide(const bb::Plan& plan, std::vector<guides::GroundStep> sequence,
                      std::vector<bb::ObjectId> goal_binding)
     : sequence_(std::move(sequence)), goal_binding_(std::move(goal_binding)) {
   compute_achievers(plan);
@@ -85,7 +85,7 @@ void PlanGuide::compute_needed() {
   }
 }
 
-PlanGuide::PlanGuide(const bb::Plan& plan, common::HtnSearchResult decomposition)
+PlanGuide::PlanGuide(const bb::Plan& plan, guides::HtnSearchResult decomposition)
     : hierarchical_(true),
       nodes_(std::move(decomposition.nodes)),
       roots_(std::move(decomposition.roots)) {
@@ -95,8 +95,8 @@ PlanGuide::PlanGuide(const bb::Plan& plan, common::HtnSearchResult decomposition
   compute_achievers(plan);
   // All of a decomposition is needed: every compound task is expanded once
   // and every real primitive step stays.
-  for (const common::DecompositionNode& node : nodes_)
-    needed_ += !node.primitive || !common::is_synthetic_action(domain, node.index);
+  for (const guides::DecompositionNode& node : nodes_)
+    needed_ += !node.primitive || !blackboard::is_synthetic_action(domain, node.index);
 }
 
 void PlanGuide::compute_achievers(const bb::Plan& plan) {
@@ -132,7 +132,7 @@ void PlanGuide::compute_achievers(const bb::Plan& plan) {
   }
   // END's preconditions are the goals, in the order the plan lists them.
   if (!adapted_goals_.empty()) {
-    for (const common::GroundGoal& goal : adapted_goals_)
+    for (const guides::GroundGoal& goal : adapted_goals_)
       achievers_.push_back(achiever_of(goal.atom, goal.positive, last_adder, last_deleter));
   } else if (goal_binding_.empty()) {
     const bb::Codesignation& bindings = plan.bindings();
@@ -171,7 +171,7 @@ bool PlanGuide::can_denote(const bb::Plan& plan, bb::StepId step,
 
 bool PlanGuide::can_stand_for(const bb::Plan& plan, bb::StepId step,
                               std::uint32_t guide_step) const {
-  const common::GroundStep& ground = sequence_[guide_step - 1];
+  const guides::GroundStep& ground = sequence_[guide_step - 1];
   return plan.kind(step) == bb::StepKind::kPrimitive && plan.schema(step) == ground.action &&
          can_denote(plan, step, ground.binding);
 }
@@ -185,13 +185,13 @@ bool PlanGuide::match_hierarchy(const bb::Plan& plan, std::size_t& matched) cons
   while (!node_stack_.empty()) {
     const auto [step, node_id] = node_stack_.back();
     node_stack_.pop_back();
-    const common::DecompositionNode& node = nodes_[node_id];
+    const guides::DecompositionNode& node = nodes_[node_id];
     if (step >= plan.step_count() || plan.schema(step) != node.index) return false;
     if (node.primitive) {
       if (plan.kind(step) != bb::StepKind::kPrimitive || !can_denote(plan, step, node.args))
         return false;
       index_of_step_[step] = node.position + 1;
-      matched += !common::is_synthetic_action(domain, node.index);
+      matched += !blackboard::is_synthetic_action(domain, node.index);
       continue;
     }
     if (plan.kind(step) != bb::StepKind::kCompound) return false;
@@ -216,7 +216,7 @@ bool PlanGuide::links_and_orders_agree(const bb::Plan& plan) const {
   for (bb::StepId s = 1; s < plan.step_count(); ++s) {
     if (!plan.alive(s) || index_of_step_[s] < 0) continue;
     const bool end = s == bb::kEndStep;
-    if (!end && common::is_synthetic_action(domain, plan.schema(s))) continue;
+    if (!end && blackboard::is_synthetic_action(domain, plan.schema(s))) continue;
     if (!end) mapped.push_back(s);
     const auto index = static_cast<std::uint32_t>(index_of_step_[s]);
     const std::uint32_t precondition_count = achiever_begin_[index + 1] - achiever_begin_[index];
@@ -330,7 +330,7 @@ PlanGuide::Match PlanGuide::match_adapted(const bb::Plan& plan) const {
   for (bb::StepId s = 2; s < plan.step_count(); ++s) {
     if (!plan.alive(s) || index_of_step_[s] >= 0 || plan.kind(s) != bb::StepKind::kPrimitive ||
         plan.state(s) == bb::StepState::kTimedOut ||
-        common::is_synthetic_action(domain, plan.schema(s)))
+        blackboard::is_synthetic_action(domain, plan.schema(s)))
       continue;
     if (!std::binary_search(dropped_.begin(), dropped_.end(), s)) return Match{};
     ++result.to_undo;
@@ -353,7 +353,7 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
     // Every live step must have been reached from the initial network.
     for (bb::StepId s = 2; s < plan.step_count(); ++s)
       if (plan.alive(s) && index_of_step_[s] < 0 && plan.kind(s) == bb::StepKind::kPrimitive &&
-          !common::is_synthetic_action(plan.domain(), plan.schema(s)))
+          !blackboard::is_synthetic_action(plan.domain(), plan.schema(s)))
         return result;
     if (!links_and_orders_agree(plan)) return result;
     result.follows = true;
@@ -399,7 +399,7 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
   std::vector<bb::StepId>& mapped = worklist_;
   for (bb::StepId s = 2; s < plan.step_count(); ++s) {
     if (!plan.alive(s) || plan.kind(s) != bb::StepKind::kPrimitive ||
-        common::is_synthetic_action(domain, plan.schema(s)))
+        blackboard::is_synthetic_action(domain, plan.schema(s)))
       continue;
     if (index_of_step_[s] < 0) return result;
     mapped.push_back(s);
@@ -410,8 +410,8 @@ PlanGuide::Match PlanGuide::match(const bb::Plan& plan) const {
   return result;
 }
 
-std::optional<std::vector<common::GroundGoal>> ground_goals(const bb::Plan& plan) {
-  std::vector<common::GroundGoal> goals;
+std::optional<std::vector<guides::GroundGoal>> ground_goals(const bb::Plan& plan) {
+  std::vector<guides::GroundGoal> goals;
   for (const bb::PlanLiteral& goal : plan.preconditions(bb::kEndStep)) {
     std::optional<bb::GroundAtom> atom = bb::ground_literal(plan, goal);
     if (!atom) return std::nullopt;
@@ -421,7 +421,7 @@ std::optional<std::vector<common::GroundGoal>> ground_goals(const bb::Plan& plan
 }
 
 std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
-                                         const common::ForwardSearchLimits& limits) {
+                                         const guides::ForwardSearchLimits& limits) {
   std::vector<bb::GroundAtom> state;
   for (bb::CwdFactId fact = 0; fact < plan.cwd_slot_count(); ++fact)
     if (plan.cwd_fact_alive(fact)) state.push_back(plan.cwd_fact(fact));
@@ -430,20 +430,20 @@ std::optional<PlanGuide> make_plan_guide(const bb::Plan& plan,
     // The goal's own variables, not END's current bindings: the guide is
     // kept for every plan with this CWD, whatever each binds END to.
     if (problem.has_htn) return std::nullopt;
-    const common::LiftedGoal goal{problem.goal_parameters, &problem.goal};
-    common::ForwardSearchResult found = common::forward_search(plan.task(), state, goal, limits);
-    if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+    const guides::LiftedGoal goal{problem.goal_parameters, &problem.goal};
+    guides::ForwardSearchResult found = guides::forward_search(plan.task(), state, goal, limits);
+    if (found.outcome != guides::ForwardSearchResult::Outcome::kFound) return std::nullopt;
     return PlanGuide(plan, std::move(found.plan), std::move(found.goal_binding));
   }
-  const std::optional<std::vector<common::GroundGoal>> goals = ground_goals(plan);
+  const std::optional<std::vector<guides::GroundGoal>> goals = ground_goals(plan);
   if (!goals) return std::nullopt;
   if (plan.problem().has_htn) {
-    common::HtnSearchResult found = common::htn_search(plan.task(), state, *goals, limits);
-    if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+    guides::HtnSearchResult found = guides::htn_search(plan.task(), state, *goals, limits);
+    if (found.outcome != guides::ForwardSearchResult::Outcome::kFound) return std::nullopt;
     return PlanGuide(plan, std::move(found));
   }
-  common::ForwardSearchResult found = common::forward_search(plan.task(), state, *goals, limits);
-  if (found.outcome != common::ForwardSearchResult::Outcome::kFound) return std::nullopt;
+  guides::ForwardSearchResult found = guides::forward_search(plan.task(), state, *goals, limits);
+  if (found.outcome != guides::ForwardSearchResult::Outcome::kFound) return std::nullopt;
   return PlanGuide(plan, std::move(found.plan));
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// A sequential ground plan (common::forward_search) seen as the causal
+// A sequential ground plan (guides::forward_search) seen as the causal
 // structure a partial plan may follow: for every precondition of every
 // step of the sequence, and every goal, the step that last achieved it
 // before (its achiever; BEGIN for what held from the start and was never
@@ -15,7 +15,7 @@
 // fallback, which leaves the search complete.
 //
 // On a hierarchical problem the guide is a decomposition
-// (common::htn_search) and its primitive steps in the order applied. A plan
+// (guides::htn_search) and its primitive steps in the order applied. A plan
 // follows it when, in addition, its initial network's steps stand for the
 // decomposition's roots, every expanded step used the method the
 // decomposition chose, with children standing for the method's nodes, and
@@ -38,7 +38,7 @@
 //
 // A goal with variables (PDDL `exists`): the search grounds it lazily (one
 // goal instance per assignment, tried in its goal test, see
-// common::LiftedGoal) and the guide keeps the instance the sequence
+// guides::LiftedGoal) and the guide keeps the instance the sequence
 // reaches; END stands for it as any step stands for its guide step, so a
 // plan follows the guide only while END's variables can still denote that
 // instance. A hierarchical problem with such a goal gets no guide (the
@@ -55,8 +55,8 @@
 
 #include "blackboard/plan.h"
 #include "plugins/best_first/plan_adaptation.h"
-#include "plugins/common/forward_search.h"
-#include "plugins/common/htn_search.h"
+#include "plugins/guides/forward_search.h"
+#include "plugins/guides/htn_search.h"
 
 namespace ipem::plugins::best_first {
 
@@ -66,10 +66,10 @@ class PlanGuide {
   // (END's preconditions), as forward_search returns it.
   // `goal_binding`: for a goal with variables, the objects END's arguments
   // stand for (one per goal variable) at the end of the sequence.
-  PlanGuide(const blackboard::Plan& plan, std::vector<common::GroundStep> sequence,
+  PlanGuide(const blackboard::Plan& plan, std::vector<guides::GroundStep> sequence,
             std::vector<blackboard::ObjectId> goal_binding = {});
   // A decomposition of the plan's initial task network.
-  PlanGuide(const blackboard::Plan& plan, common::HtnSearchResult decomposition);
+  PlanGuide(const blackboard::Plan& plan, guides::HtnSearchResult decomposition);
   // The plan's own steps mended after a change of the world.
   PlanGuide(const blackboard::Plan& plan, AdaptedSequence adapted);
 
@@ -87,7 +87,7 @@ class PlanGuide {
   bool old_range_agrees(const blackboard::Plan& plan, blackboard::RangeId range) const;
   const AdaptedSequence::Repair& repair() const { return repair_; }
   // The ground steps, in order.
-  const std::vector<common::GroundStep>& sequence() const { return sequence_; }
+  const std::vector<guides::GroundStep>& sequence() const { return sequence_; }
 
   std::size_t size() const { return sequence_.size(); }
   // The work the guide leads to, counted as the strategy's g counts it:
@@ -137,7 +137,7 @@ class PlanGuide {
   // maps against the sequence's order.
   bool orders_agree(const blackboard::Plan& plan, std::span<const blackboard::StepId> mapped) const;
 
-  std::vector<common::GroundStep> sequence_;
+  std::vector<guides::GroundStep> sequence_;
   std::vector<blackboard::ObjectId> goal_binding_;  // empty for a ground goal
   std::vector<std::uint32_t> achiever_begin_;  // per guide step incl. BEGIN and END, then the end
   std::vector<std::uint32_t> achievers_;
@@ -149,8 +149,8 @@ class PlanGuide {
   std::vector<blackboard::StepId> kept_;     // adapted: per guide step, the plan step it keeps
   std::vector<blackboard::StepId> dropped_;  // adapted: ascending
   std::vector<std::int64_t> kept_position_;  // adapted: per plan step id, its guide step or -1
-  std::vector<common::GroundGoal> adapted_goals_;  // adapted: END's preconditions, ground
-  std::vector<common::DecompositionNode> nodes_;   // HTN only
+  std::vector<guides::GroundGoal> adapted_goals_;  // adapted: END's preconditions, ground
+  std::vector<guides::DecompositionNode> nodes_;   // HTN only
   std::vector<std::uint32_t> roots_;
   // match's working memory (the strategy calls from one thread).
   mutable std::vector<std::int64_t> index_of_step_;
@@ -163,13 +163,13 @@ class PlanGuide {
 
 // The ground goals of the plan (END's preconditions under its bindings);
 // nullopt when an argument of END is not bound.
-std::optional<std::vector<common::GroundGoal>> ground_goals(const blackboard::Plan& plan);
+std::optional<std::vector<guides::GroundGoal>> ground_goals(const blackboard::Plan& plan);
 
 // The guide for `plan`'s task from its current CWD to its goals (and, for
 // an HTN problem, through its initial task network); nullopt when the
 // search found no plan within `limits`, or for an HTN problem whose goal
 // has variables.
 std::optional<PlanGuide> make_plan_guide(const blackboard::Plan& plan,
-                                         const common::ForwardSearchLimits& limits);
+                                         const guides::ForwardSearchLimits& limits);
 
 }  // namespace ipem::plugins::best_first

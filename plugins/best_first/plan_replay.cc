@@ -6,13 +6,13 @@
 #include <unordered_map>
 #include <utility>
 
-#include "plugins/common/method_preconditions.h"
+#include "blackboard/method_preconditions.h"
 
 namespace ipem::plugins::best_first::replay {
 
 namespace bb = ipem::blackboard;
-namespace gs = ipem::plugins::common::ground;
-using common::GroundStep;
+namespace gs = ipem::plugins::guides::ground;
+using guides::GroundStep;
 
 namespace {
 
@@ -20,7 +20,7 @@ bool still_to_come(const bb::Plan& plan, bb::StepId s) {
   return plan.alive(s) && plan.kind(s) == bb::StepKind::kPrimitive &&
          (plan.state(s) == bb::StepState::kUnexecuted ||
           plan.state(s) == bb::StepState::kExecuting) &&
-         !common::is_synthetic_action(plan.domain(), plan.schema(s));
+         !blackboard::is_synthetic_action(plan.domain(), plan.schema(s));
 }
 
 // Objects for the plan's variables, chosen as the replay reaches them
@@ -34,7 +34,7 @@ class Grounder {
  public:
   // `bindings`: the plan's, without the constraints of ranges about to go.
   Grounder(const bb::Plan& plan, const bb::Codesignation& bindings,
-           const common::SearchSpace& space, std::span<const std::vector<bb::ObjectId>> hint,
+           const guides::SearchSpace& space, std::span<const std::vector<bb::ObjectId>> hint,
            bool steer)
       : plan_(plan), bindings_(bindings), space_(space), hint_(hint), steer_(steer) {}
 
@@ -56,11 +56,11 @@ class Grounder {
 
   // END's goals, ground; the classes still open chosen to make them hold in
   // `state` where they can.
-  std::optional<std::vector<common::GroundGoal>> goals(const std::uint64_t* state) {
+  std::optional<std::vector<guides::GroundGoal>> goals(const std::uint64_t* state) {
     const std::span<const bb::PlanLiteral> goals = plan_.preconditions(bb::kEndStep);
-    std::vector<common::GroundGoal> out;
+    std::vector<guides::GroundGoal> out;
     for (const bb::PlanLiteral& goal : goals) {
-      common::GroundGoal ground{{goal.predicate, {}}, goal.positive};
+      guides::GroundGoal ground{{goal.predicate, {}}, goal.positive};
       for (const bb::VarId arg : goal.args) {
         const std::optional<bb::ObjectId> object = choose(arg, std::nullopt, goals, state);
         if (!object) return std::nullopt;
@@ -133,7 +133,7 @@ class Grounder {
 
   const bb::Plan& plan_;
   const bb::Codesignation& bindings_;
-  const common::SearchSpace& space_;
+  const guides::SearchSpace& space_;
   std::span<const std::vector<bb::ObjectId>> hint_;
   bool steer_;
   std::unordered_map<bb::VarId, bb::ObjectId> chosen_;  // class root -> object
@@ -269,7 +269,7 @@ AdaptedSequence map_onto(const Remaining& remaining, std::vector<GroundStep> fre
   return out;
 }
 
-std::optional<Grounding> ground_steps(const bb::Plan& plan, const common::SearchSpace& space,
+std::optional<Grounding> ground_steps(const bb::Plan& plan, const guides::SearchSpace& space,
                                       std::span<const std::vector<bb::ObjectId>> hint,
                                       Remaining remaining, const gs::State& start, bool loosen) {
   const gs::GroundTask& task = space.ground();
@@ -296,10 +296,10 @@ std::optional<Grounding> ground_steps(const bb::Plan& plan, const common::Search
     if (out.actions[i] && (executing || gs::applicable(task, *out.actions[i], state.data())))
       gs::apply(task, *out.actions[i], state.data());
   }
-  std::optional<std::vector<common::GroundGoal>> goals = grounder.goals(state.data());
+  std::optional<std::vector<guides::GroundGoal>> goals = grounder.goals(state.data());
   if (!goals) return std::nullopt;
   std::vector<std::uint32_t> positive, negative;
-  for (const common::GroundGoal& goal : *goals) {
+  for (const guides::GroundGoal& goal : *goals) {
     const std::optional<std::uint32_t> atom = space.atom(goal.atom);
     if (!atom) {
       if (goal.positive) return std::nullopt;  // unreachable from any state seen

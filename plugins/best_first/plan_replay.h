@@ -12,9 +12,9 @@
 
 #include "blackboard/plan.h"
 #include "plugins/best_first/plan_adaptation.h"
-#include "plugins/common/forward_search.h"
-#include "plugins/common/ground_search.h"
-#include "plugins/common/search_space.h"
+#include "plugins/guides/forward_search.h"
+#include "plugins/guides/ground_search.h"
+#include "plugins/guides/search_space.h"
 
 namespace ipem::plugins::best_first::replay {
 
@@ -24,7 +24,7 @@ namespace ipem::plugins::best_first::replay {
 // step ids; with one object per argument once grounded.
 struct Remaining {
   std::vector<blackboard::StepId> steps;
-  std::vector<common::GroundStep> ground;
+  std::vector<guides::GroundStep> ground;
   std::size_t executing = 0;  // the first `executing` steps are in execution
 };
 // Nullopt for a plan with compound steps, or orders with a cycle.
@@ -44,13 +44,13 @@ std::optional<Remaining> remaining_steps(const blackboard::Plan& plan,
 struct Grounding {
   Remaining remaining;
   std::vector<std::optional<std::uint32_t>> actions;  // per step; nullopt: not grounded
-  std::vector<common::GroundGoal> goals;              // END's, in END's order
-  common::ground::Goals end_goals;
+  std::vector<guides::GroundGoal> goals;              // END's, in END's order
+  guides::ground::Goals end_goals;
 };
 std::optional<Grounding> ground_steps(const blackboard::Plan& plan,
-                                      const common::SearchSpace& space,
+                                      const guides::SearchSpace& space,
                                       std::span<const std::vector<blackboard::ObjectId>> hint,
-                                      Remaining remaining, const common::ground::State& start,
+                                      Remaining remaining, const guides::ground::State& start,
                                       bool loosen);
 
 // The weakest precondition of the suffix from each position j in [0, n]:
@@ -58,21 +58,21 @@ std::optional<Grounding> ground_steps(const blackboard::Plan& plan,
 // in turn and reach the goals. `valid[j]` false: no state lets that suffix
 // through (a step deletes what a later one needs, or has no ground action).
 struct Regression {
-  std::vector<common::ground::State> positive, negative;
+  std::vector<guides::ground::State> positive, negative;
   std::vector<bool> valid;
 
-  bool satisfied(std::size_t j, const common::ground::State& state) const;
-  common::ground::Goals goals(const common::ground::GroundTask& task, std::size_t j) const;
+  bool satisfied(std::size_t j, const guides::ground::State& state) const;
+  guides::ground::Goals goals(const guides::ground::GroundTask& task, std::size_t j) const;
 };
-Regression regress(const common::ground::GroundTask& task,
+Regression regress(const guides::ground::GroundTask& task,
                    std::span<const std::optional<std::uint32_t>> actions,
-                   const common::ground::Goals& goals);
+                   const guides::ground::Goals& goals);
 
 // The steps still to come mapped onto `fresh`, a sequence planned afresh
 // from the state after the executing steps: each step of `fresh`, in order,
 // keeps the first step to come not used yet that is after the last kept one
 // and stands for the same ground action; the executing steps stay in
 // front; every other step to come is dropped.
-AdaptedSequence map_onto(const Remaining& remaining, std::vector<common::GroundStep> fresh);
+AdaptedSequence map_onto(const Remaining& remaining, std::vector<guides::GroundStep> fresh);
 
 }  // namespace ipem::plugins::best_first::replay

@@ -14,7 +14,6 @@
 // range (L = not p(...), BEGIN supporting it because p(...) is absent from
 // the CWD) the clobber is a positive effect p(...).
 
-#include <array>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -28,17 +27,17 @@ namespace ipem::plugins::common {
 
 enum class ThreatCodesignation : std::uint8_t { kNecessary, kPossible };
 
-// The knowledge-source options that choose the reading, "source.option",
-// which must have one value in a run: execute refuses to start a step
-// involved in a conflict as linearize defines it (paper 3.3.2, condition
-// (d)). With necessary codesignation in execute and possible in linearize, a
-// step could start inside a conflict the plan has not resolved yet; the
-// other way round, execute would wait for conflicts linearize never fixes.
-// A host that sets one sets the others alike (apps/planner.cc: the user's
-// --ks-option for one of them sets them all; a strategy's settings must
-// agree, and the shipped strategies set both).
-inline constexpr std::array<std::string_view, 2> kConflictReadingSettings = {
-    "linearize.codesignation", "execute.codesignation"};
+// The agreement (OptionSpec::agreement) of the knowledge-source options
+// that choose the reading, which must have one value in a run: execute
+// refuses to start a step involved in a conflict as linearize defines it
+// (paper 3.3.2, condition (d)). With necessary codesignation in execute and
+// possible in linearize, a step could start inside a conflict the plan has
+// not resolved yet; the other way round, execute would wait for conflicts
+// linearize never fixes. linearize's and execute's `codesignation` options
+// declare it, so a host sets them alike (the user's --ks-option for one of
+// them sets both; a strategy's settings must agree, and the shipped
+// strategies set both).
+inline constexpr std::string_view kConflictReadingAgreement = "conflict-reading";
 
 // A step whose effects are still expected and so can clobber: a live
 // primitive step that has not timed out. An executing step still predicts

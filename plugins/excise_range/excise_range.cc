@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "blackboard/plan_names.h"
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 
 namespace ipem::plugins::excise_range {
 namespace {
@@ -94,7 +94,7 @@ KnowledgeSourceInfo excise_range_info() {
       "precondition supported by the closed world, the atom has appeared. The fix excises the "
       "range and its bindings, a commitment that is never backtracked over, leaving the "
       "consumer's precondition to be supported anew.",
-      std::string(common::kUnsupportedRange),
+      std::string(knowledge_sources::kUnsupportedRange),
       // A step added binds its arguments as it comes, and its own
       // equalities may ground a closed-world range's literal.
       EventKind::kRangeAdded | EventKind::kRangeRemoved | EventKind::kCwdFactAdded |

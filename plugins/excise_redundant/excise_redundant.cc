@@ -1,8 +1,8 @@
 #include "plugins/excise_redundant/excise_redundant.h"
 
 #include <algorithm>
-#include "plugins/common/flaw_classes.h"
-#include "plugins/common/method_preconditions.h"
+#include "blackboard/method_preconditions.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "plugins/common/step_excision.h"
 
 namespace ipem::plugins::excise_redundant {
@@ -28,7 +28,7 @@ bool redundant(const bb::Plan& plan, bb::StepId step) {
   return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
          plan.state(step) == bb::StepState::kUnexecuted && !produces(plan, step) &&
          !in_task_network(plan, step) &&
-         !common::is_synthetic_action(plan.domain(), plan.schema(step));
+         !blackboard::is_synthetic_action(plan.domain(), plan.schema(step));
 }
 
 }  // namespace
@@ -42,7 +42,7 @@ KnowledgeSourceInfo excise_redundant_info() {
       "outside any task network and not synthetic, and excises each with the ranges it "
       "consumes, which may make its producers redundant in turn. Executing steps are kept: "
       "they still predict effects until they time out.",
-      std::string(common::kRedundantAction),
+      std::string(knowledge_sources::kRedundantAction),
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kRangeAdded |
           EventKind::kRangeRemoved | EventKind::kStepStateChanged | EventKind::kStepExpanded,
       {},

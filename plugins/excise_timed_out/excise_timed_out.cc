@@ -1,6 +1,6 @@
 #include "plugins/excise_timed_out/excise_timed_out.h"
 
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "plugins/common/step_excision.h"
 
 namespace ipem::plugins::excise_timed_out {
@@ -25,7 +25,7 @@ KnowledgeSourceInfo excise_timed_out_info() {
       "(paper 3.3.3), and excises each with every range it produces or consumes; what it "
       "achieved is in the current world description by then. The excision is a commitment "
       "that is never backtracked over.",
-      std::string(common::kTimedOutAction),
+      std::string(knowledge_sources::kTimedOutAction),
       EventKind::kStepStateChanged | EventKind::kStepRemoved,
       {},
       {"excise"},

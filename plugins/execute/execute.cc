@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "blackboard/plan_names.h"
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "plugins/common/threats.h"
 
 namespace ipem::plugins::execute {
@@ -331,7 +331,7 @@ KnowledgeSourceInfo execute_info() {
       "step after the step, binds its arguments, drops the ranges it consumed and marks it "
       "executing, a commitment that is never backtracked over; the executive then calls the "
       "effector.",
-      std::string(common::kUnexecutedAction),
+      std::string(knowledge_sources::kUnexecutedAction),
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kOrderAdded |
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |
@@ -339,11 +339,13 @@ KnowledgeSourceInfo execute_info() {
           EventKind::kStepExpanded |
           // A settled Ivar is an argument the effector may need ground.
           EventKind::kIvarSettled,
-      {knowledge_sources::enum_option(
-          "codesignation", {"necessary", "possible"}, "necessary",
-          "Which conflicts keep a step from being executed: those whose atoms necessarily "
-          "codesignate (the paper) or possibly do (TWEAK); set it as linearize's option of the "
-          "same name.")},
+      {knowledge_sources::agreeing(
+          knowledge_sources::enum_option(
+              "codesignation", {"necessary", "possible"}, "necessary",
+              "Which conflicts keep a step from being executed: those whose atoms necessarily "
+              "codesignate (the paper) or possibly do (TWEAK); set it as linearize's option of the "
+              "same name."),
+          std::string(common::kConflictReadingAgreement))},
       {"execute"},
       /*may_report_dead_ends=*/false,
       /*fixes_may_keep_flaw=*/false,

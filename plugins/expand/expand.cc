@@ -4,8 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "blackboard/method_preconditions.h"
 #include "blackboard/plan_names.h"
-#include "plugins/common/method_preconditions.h"
 
 namespace ipem::plugins::expand {
 namespace {
@@ -98,12 +98,12 @@ class Expand final : public KnowledgeSource {
     const bb::Domain& domain = plan.domain();
     const bb::Method& method = domain.methods[method_id];
     std::optional<bb::ActionId> precondition_action;
-    if (common::has_method_precondition(method)) {
-      precondition_action = common::method_precondition_action(domain, method_id);
+    if (blackboard::has_method_precondition(method)) {
+      precondition_action = blackboard::method_precondition_action(domain, method_id);
       if (!precondition_action)
         throw std::logic_error("method " + domain.symbols.name(method.name) +
                                " has a precondition but no " +
-                               std::string(common::kMethodPreconditionPrefix) +
+                               std::string(blackboard::kMethodPreconditionPrefix) +
                                " action: call prepare_hierarchical_task on the task first");
     }
     // Read before Plan::expand takes the compound out of the order.

@@ -26,7 +26,7 @@
 //      the subtask's terms, and the network's orderings among them;
 //   4. for a method with a precondition, one step of its synthetic action
 //      `__method_precondition_<method>` over the method's variables
-//      (plugins/common/method_preconditions.h), ordered before every child
+//      (blackboard/method_preconditions.h), ordered before every child
 //      and after every explicit predecessor of the compound (and before its
 //      explicit successors when there are no children), so the
 //      precondition is protected right before the first subtask;

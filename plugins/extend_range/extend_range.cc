@@ -6,7 +6,7 @@
 #include <tuple>
 
 #include "blackboard/plan_names.h"
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "plugins/common/literal_match.h"
 #include "plugins/common/threats.h"
 
@@ -333,7 +333,7 @@ KnowledgeSourceInfo extend_range_info() {
       "facts the world added after the range was made. The extension of a range from an "
       "unexecuted step may be declined (keep), and is not offered again for the same "
       "alternatives.",
-      std::string(common::kUnextendedRange),
+      std::string(knowledge_sources::kUnextendedRange),
       EventKind::kStepAdded | EventKind::kStepRemoved | EventKind::kOrderAdded |
           EventKind::kOrderRemoved | EventKind::kBindingAdded | EventKind::kSeparationAdded |
           EventKind::kBindingsWithdrawn | EventKind::kRangeAdded | EventKind::kRangeRemoved |

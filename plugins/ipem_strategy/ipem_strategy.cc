@@ -2,7 +2,7 @@
 
 #include <tuple>
 
-#include "plugins/common/flaw_classes.h"
+#include "plugins/common/builtin_flaws.h"
 
 namespace ipem::plugins::ipem_strategy {
 
@@ -26,7 +26,7 @@ class IpemStrategy final : public ks::Strategy {
 
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
     if (common::awaits_sensing(plan, task)) return false;
-    return task.flaw_class() != common::kUnsupportedPrecondition ||
+    return task.flaw_class() != knowledge_sources::kUnsupportedPrecondition ||
            !common::awaits_expansion(plan, task.flaw());
   }
 
@@ -42,7 +42,8 @@ class IpemStrategy final : public ks::Strategy {
 
  private:
   static std::size_t class_rank(std::string_view flaw_class) {
-    return common::paper_class_rank(flaw_class).value_or(common::kPaperClassOrder.size());
+    return knowledge_sources::paper_class_rank(flaw_class)
+        .value_or(knowledge_sources::kPaperClassOrder.size());
   }
 
   std::size_t initial_bound_;

@@ -239,10 +239,12 @@ KnowledgeSourceInfo linearize_info() {
           // An Ivar codesignates with no constant until it is settled: a
           // possible clobber may appear then.
           EventKind::kIvarSettled,
-      {knowledge_sources::enum_option(
-          "codesignation", {"necessary", "possible"}, "necessary",
-          "When an effect's atom clobbers a protected literal: when they necessarily "
-          "codesignate (the paper), or when they possibly do (TWEAK; adds the separate fix).")},
+      {knowledge_sources::agreeing(
+          knowledge_sources::enum_option(
+              "codesignation", {"necessary", "possible"}, "necessary",
+              "When an effect's atom clobbers a protected literal: when they necessarily "
+              "codesignate (the paper), or when they possibly do (TWEAK; adds the separate fix)."),
+          std::string(common::kConflictReadingAgreement))},
       {"promote", "demote", "separate"},
       /*may_report_dead_ends=*/true,
       /*fixes_may_keep_flaw=*/false,

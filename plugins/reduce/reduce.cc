@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "blackboard/plan_names.h"
-#include "plugins/common/flaw_classes.h"
+#include "plugins/common/builtin_flaws.h"
 #include "plugins/common/literal_match.h"
 #include "plugins/common/task_effects.h"
 #include "plugins/reduce/closed_world.h"

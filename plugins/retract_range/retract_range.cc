@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "blackboard/plan_names.h"
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "plugins/common/threats.h"
 
 namespace ipem::plugins::retract_range {
@@ -194,7 +194,7 @@ KnowledgeSourceInfo retract_range_info() {
       "precondition is supported anew (retract): refinement retraction, after Hanks & Weld's "
       "SPA, which plan repair needs where the old plan's ranges leave no room for the steps "
       "the new world asks for.",
-      std::string(common::kContestedRange),
+      std::string(knowledge_sources::kContestedRange),
       blackboard::kAllEvents,
       {knowledge_sources::enum_option(
           "codesignation", {"necessary", "possible"}, "necessary",

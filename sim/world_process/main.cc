@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "sim/world_process/world_server.h"
 
 int main(int argc, char** argv) {

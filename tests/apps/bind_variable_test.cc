@@ -9,10 +9,10 @@
 #include <string_view>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/plan.h"
 #include "examples/plugins/bind-variable/bind_variable.h"
 #include "knowledge_sources/plugin_api.h"
+#include "pddl/reader.h"
 
 namespace ipem::examples_test {
 namespace {

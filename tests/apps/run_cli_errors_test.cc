@@ -117,8 +117,8 @@ TEST(RunCliErrors, ExecuteAndLinearizeGivenDifferentReadingsAreRefused) {
   expect_refused(r);
   EXPECT_TRUE(contains(r.err,
                        "ipem run: --ks-option 'execute.codesignation=necessary' and "
-                       "'linearize.codesignation=possible' disagree: execute must read "
-                       "conflicts as linearize does"))
+                       "'linearize.codesignation=possible' disagree: options that agree on "
+                       "'conflict-reading'"))
       << r.err;
 }
 

@@ -92,6 +92,23 @@ TEST(PluginsCommand, ListsWhatABuiltInSourceDeclares) {
   EXPECT_GT(run.out.find("  declares:", execute), run.out.find("\n\n", execute)) << run.out;
 }
 
+// linearize's and execute's conflict readings declare their agreement, and
+// the listing says so under each; retract-range's does not agree.
+TEST(PluginsCommand, ListsTheAgreementsOfOptions) {
+  const CommandRun run = run_plugins({});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  for (const char* source : {"\nlinearize ", "\nexecute ", "\nretract-range "}) {
+    const std::size_t at = run.out.find(source);
+    ASSERT_NE(at, std::string::npos) << run.out;
+    const std::size_t end = run.out.find("\n\n", at);
+    const std::size_t agrees = run.out.find("Agrees on 'conflict-reading'", at);
+    if (std::string(source) == "\nretract-range ")
+      EXPECT_GT(agrees, end) << run.out;
+    else
+      EXPECT_LT(agrees, end) << source << run.out;
+  }
+}
+
 TEST(PluginsCommand, RefusedFilesGoToStderrWithStatusTwo) {
   const CommandRun run = run_plugins(
       {"--plugins", plugin_folder("bad").string(), "--plugins", plugin_folder("good").string()});

@@ -122,6 +122,48 @@ void register_misnamed(Registrar& r) {
   r.add_knowledge_source(live_steps_info("called-this"), live_steps_factory("called-that"));
 }
 
+// Options that must take one value in a run (OptionSpec::agreement).
+KnowledgeSourceInfo reading_info(std::string name, OptionSpec reading) {
+  KnowledgeSourceInfo info = live_steps_info(name);
+  info.options = {bool_option("verbose", false, "help"), std::move(reading)};
+  return info;
+}
+OptionSpec reading_option(std::vector<std::string> choices) {
+  return agreeing(enum_option("reading", std::move(choices), "strict", "help"), "how-to-read");
+}
+void register_two_readers(Registrar& r) {
+  r.add_knowledge_source(reading_info("reader-a", reading_option({"strict", "loose"})),
+                         live_steps_factory("reader-a"));
+  r.add_knowledge_source(reading_info("reader-b", reading_option({"strict", "loose"})),
+                         live_steps_factory("reader-b"));
+}
+void register_third_reader(Registrar& r) {
+  KnowledgeSourceInfo info = live_steps_info("reader-c");
+  info.options = {
+      agreeing(enum_option("mode", {"strict", "loose"}, "loose", "help"), "how-to-read")};
+  r.add_knowledge_source(info, live_steps_factory("reader-c"));
+}
+void register_disagreeing_choices(Registrar& r) {
+  r.add_knowledge_source(reading_info("reader-x", reading_option({"strict", "lax"})),
+                         live_steps_factory("reader-x"));
+}
+void register_disagreeing_type(Registrar& r) {
+  KnowledgeSourceInfo info = live_steps_info("reader-y");
+  info.options = {agreeing(bool_option("reading", true, "help"), "how-to-read")};
+  r.add_knowledge_source(info, live_steps_factory("reader-y"));
+}
+void register_staged_disagreement(Registrar& r) {
+  r.add_knowledge_source(reading_info("first", reading_option({"strict", "loose"})),
+                         live_steps_factory("first"));
+  r.add_knowledge_source(reading_info("second", reading_option({"strict"})),
+                         live_steps_factory("second"));
+}
+void register_bad_agreement_name(Registrar& r) {
+  KnowledgeSourceInfo info = live_steps_info("reader-z");
+  info.options = {agreeing(bool_option("reading", true, "help"), "how to read")};
+  r.add_knowledge_source(info, live_steps_factory("reader-z"));
+}
+
 PluginInfo plugin(const char* name, void (*callback)(Registrar&)) {
   return {kPluginApiVersion, name, "0.1", callback};
 }
@@ -218,6 +260,36 @@ TEST(Registry, RefusesMalformedComponents) {
   EXPECT_EQ(registration_error(registry, plugin("p", &register_option_twice)),
             "knowledge source 'repetitive': option 'v' is declared twice");
   EXPECT_TRUE(registry.plugins().empty());
+}
+
+// Options that agree are listed per agreement, across plugins, in
+// registration order; options of other types or choices are refused.
+TEST(Registry, ListsAgreeingOptionsAndRefusesOnesThatCannotAgree) {
+  Registry registry;
+  registry.register_static(plugin("readers", &register_two_readers));
+  registry.register_static(plugin("more-readers", &register_third_reader));
+  EXPECT_EQ(registry.agreements(), std::vector<std::string>{"how-to-read"});
+  EXPECT_EQ(registry.agreeing_settings("how-to-read"),
+            (std::vector<std::string>{"reader-a.reading", "reader-b.reading", "reader-c.mode"}));
+  EXPECT_TRUE(registry.agreeing_settings("other").empty());
+  EXPECT_TRUE(registry.agreeing_settings("").empty());
+
+  EXPECT_EQ(registration_error(registry, plugin("p", &register_disagreeing_choices)),
+            "knowledge source 'reader-x' of plugin 'p' (static): option 'reading' agrees on "
+            "'how-to-read' with 'reader-a.reading', but its type or choices differ");
+  EXPECT_EQ(registration_error(registry, plugin("p", &register_disagreeing_type)),
+            "knowledge source 'reader-y' of plugin 'p' (static): option 'reading' agrees on "
+            "'how-to-read' with 'reader-a.reading', but its type or choices differ");
+  EXPECT_EQ(registration_error(registry, plugin("p", &register_bad_agreement_name)),
+            "knowledge source 'reader-z': option 'reading': agreement 'how to read' must be "
+            "letters, digits, '-' and '_'");
+  EXPECT_EQ(registry.plugins().size(), 2u);
+
+  Registry fresh;
+  EXPECT_EQ(registration_error(fresh, plugin("p", &register_staged_disagreement)),
+            "knowledge source 'second' of plugin 'p' (static): option 'reading' agrees on "
+            "'how-to-read' with 'first.reading', but its type or choices differ");
+  EXPECT_TRUE(fresh.plugins().empty());
 }
 
 TEST(Registry, ThrowingRegistrationKeepsNothing) {

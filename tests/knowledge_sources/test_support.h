@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <string>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/plan.h"
 #include "knowledge_sources/loader.h"
 #include "knowledge_sources/plugin_api.h"
+#include "pddl/reader.h"
 
 IPEM_DECLARE_STATIC_PLUGIN(test_good);
 IPEM_DECLARE_STATIC_PLUGIN(test_throwing);

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 
 namespace ipem::pddl {
 namespace {

@@ -8,7 +8,7 @@
 #include <set>
 #include <string>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "test_support.h"
 
 namespace ipem::pddl {

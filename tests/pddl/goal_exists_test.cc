@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "test_support.h"
 
 namespace ipem::pddl {

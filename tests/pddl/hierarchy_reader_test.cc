@@ -3,7 +3,7 @@
 #include <utility>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "test_support.h"
 
 namespace ipem::pddl {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/lexer.h"
-#include "blackboard/pddl/reader.h"
+#include "pddl/lexer.h"
+#include "pddl/reader.h"
 #include "test_support.h"
 
 namespace ipem::pddl {

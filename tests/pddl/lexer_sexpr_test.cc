@@ -2,9 +2,9 @@
 
 #include <string>
 
-#include "blackboard/pddl/diagnostic.h"
-#include "blackboard/pddl/lexer.h"
-#include "blackboard/pddl/sexpr.h"
+#include "pddl/diagnostic.h"
+#include "pddl/lexer.h"
+#include "pddl/sexpr.h"
 #include "test_support.h"
 
 namespace ipem::pddl {

@@ -2,7 +2,7 @@
 
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "test_support.h"
 
 namespace ipem::pddl {

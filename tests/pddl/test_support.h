@@ -8,8 +8,8 @@
 #include <functional>
 #include <string>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/schema.h"
+#include "pddl/reader.h"
 
 namespace ipem::pddl::testing {
 

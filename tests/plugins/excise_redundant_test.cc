@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plugins/common/method_preconditions.h"
+#include "blackboard/method_preconditions.h"
 #include "tests/plugins/execution_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -88,7 +88,7 @@ TEST(ExciseRedundantDinner, TaskNetworkAndSyntheticStepsAreMandatory) {
   // A method-precondition step (its `__` name), even outside any network,
   // exists to consume, never to produce.
   const std::optional<bb::ActionId> check =
-      common::method_precondition_action(task.domain, method(task, "m-get-pizza"));
+      blackboard::method_precondition_action(task.domain, method(task, "m-get-pizza"));
   ASSERT_TRUE(check);
   ASSERT_TRUE(plan.add_primitive_step(*check));
   EXPECT_TRUE(detect_all(*excise, plan).empty());

@@ -16,30 +16,32 @@ TEST(PrepareHierarchicalTask, AddsOneCheckingActionPerMethodWithAPrecondition) {
   bb::PlanningTask task =
       pddl::read_files(example("transport/domain.hddl"), example("transport/two-packages.hddl"));
   const std::size_t declared = task.domain.actions.size();
-  EXPECT_FALSE(common::method_precondition_action(task.domain, method(task, "m-deliver")));
-  EXPECT_EQ(common::prepare_hierarchical_task(task), 4u);
-  EXPECT_EQ(common::prepare_hierarchical_task(task), 0u);  // once only
+  EXPECT_FALSE(blackboard::method_precondition_action(task.domain, method(task, "m-deliver")));
+  EXPECT_EQ(blackboard::prepare_hierarchical_task(task), 4u);
+  EXPECT_EQ(blackboard::prepare_hierarchical_task(task), 0u);  // once only
   ASSERT_EQ(task.domain.actions.size(), declared + 4);
   for (const char* name : {"m-deliver", "m-already-there", "m-drive", "m-drive-via"}) {
     const bb::MethodId m = method(task, name);
-    const std::optional<bb::ActionId> check = common::method_precondition_action(task.domain, m);
+    const std::optional<bb::ActionId> check =
+        blackboard::method_precondition_action(task.domain, m);
     ASSERT_TRUE(check) << name;
     const bb::ActionSchema& schema = task.domain.actions[*check];
     EXPECT_EQ(task.domain.symbols.name(schema.name), std::string("__method_precondition_") + name);
     EXPECT_EQ(schema.parameters.size(), task.domain.methods[m].parameters.size());
     EXPECT_EQ(schema.precondition.literals, task.domain.methods[m].precondition.literals);
     EXPECT_TRUE(schema.effects.empty());
-    EXPECT_TRUE(common::is_synthetic_action(task.domain, *check));
+    EXPECT_TRUE(blackboard::is_synthetic_action(task.domain, *check));
   }
-  EXPECT_FALSE(common::is_synthetic_action(task.domain, action(task, "drive")));
-  EXPECT_TRUE(common::is_synthetic_name("__anything"));
-  EXPECT_FALSE(common::is_synthetic_name("drive"));
+  EXPECT_FALSE(blackboard::is_synthetic_action(task.domain, action(task, "drive")));
+  EXPECT_TRUE(blackboard::is_synthetic_name("__anything"));
+  EXPECT_FALSE(blackboard::is_synthetic_name("drive"));
 
   // Dinner's m-dinner-with has no precondition, so it gets no action.
   bb::PlanningTask dinner =
       pddl::read_files(example("dinner/domain.hddl"), example("dinner/sandy.hddl"));
-  EXPECT_EQ(common::prepare_hierarchical_task(dinner), 3u);
-  EXPECT_FALSE(common::method_precondition_action(dinner.domain, method(dinner, "m-dinner-with")));
+  EXPECT_EQ(blackboard::prepare_hierarchical_task(dinner), 3u);
+  EXPECT_FALSE(
+      blackboard::method_precondition_action(dinner.domain, method(dinner, "m-dinner-with")));
 }
 
 // The network: s2 deliver(crate, harbour) < s3 deliver(barrel, depot) <

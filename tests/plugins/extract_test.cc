@@ -3,13 +3,13 @@
 // numbering stays dense, and the order puts a method's first step right
 // after its precondition step, as the IPC 2020 rule reads the precondition.
 
-#include "blackboard/solution/extract.h"
+#include "solution/extract.h"
 
 #include <gtest/gtest.h>
 
 #include "blackboard/plan_graph.h"
-#include "blackboard/solution/plan_writer.h"
-#include "blackboard/solution/validator.h"
+#include "solution/plan_writer.h"
+#include "solution/validator.h"
 #include "tests/plugins/plugin_test_support.h"
 #include "tests/plugins/search_support.h"
 
@@ -56,14 +56,14 @@ TEST(ExtractSolved, TheTransportExampleWithoutSyntheticSteps) {
   std::size_t synthetic = 0, real = 0;
   for (bb::StepId step : plan.live_steps()) {
     if (plan.kind(step) != bb::StepKind::kPrimitive) continue;
-    ++(common::is_synthetic_action(task.domain, plan.schema(step)) ? synthetic : real);
+    ++(blackboard::is_synthetic_action(task.domain, plan.schema(step)) ? synthetic : real);
   }
   ASSERT_GT(synthetic, 0u);
 
   const solution::SolutionPlan solution = solution::extract_solution(plan);
   EXPECT_EQ(solution.steps.size(), real);
   for (const solution::PrimitiveStep& step : solution.steps)
-    EXPECT_FALSE(common::is_synthetic_action(task.domain, step.action));
+    EXPECT_FALSE(blackboard::is_synthetic_action(task.domain, step.action));
   expect_dense_ids(solution);
   const std::string text = solution::plan_text(task, solution);
   EXPECT_EQ(text.find("__"), std::string::npos) << text;
@@ -136,7 +136,7 @@ TEST(ExtractOrder, AMethodsFirstStepFollowsItsPreconditionStep) {
   expand_by(*expand, plan, look, "m-look");
   const bb::StepId glance = plan.children(look)[0];
   const bb::StepId check = static_cast<bb::StepId>(plan.step_count() - 1);
-  ASSERT_TRUE(common::is_synthetic_action(task.domain, plan.schema(check)));
+  ASSERT_TRUE(blackboard::is_synthetic_action(task.domain, plan.schema(check)));
   ASSERT_LT(switch_off, glance);
 
   const bb::CwdFactId lamp_on = fact(plan, "on", {"l1"});

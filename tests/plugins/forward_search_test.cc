@@ -11,19 +11,19 @@
 #include <string>
 #include <vector>
 
-#include "plugins/common/forward_search.h"
+#include "blackboard/method_preconditions.h"
 #include "plugins/common/grounding.h"
-#include "plugins/common/method_preconditions.h"
+#include "plugins/guides/forward_search.h"
 #include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
 namespace {
 
-using common::ForwardSearchLimits;
-using common::ForwardSearchResult;
-using common::GroundGoal;
-using common::GroundStep;
+using guides::ForwardSearchLimits;
+using guides::ForwardSearchResult;
+using guides::GroundGoal;
+using guides::GroundStep;
 using Outcome = ForwardSearchResult::Outcome;
 using State = std::set<bb::GroundAtom>;
 
@@ -45,7 +45,7 @@ void expect_valid(const bb::PlanningTask& task, const std::vector<bb::GroundAtom
   for (std::size_t i = 0; i < plan.size(); ++i) {
     const GroundStep& step = plan[i];
     ASSERT_LT(step.action, task.domain.actions.size()) << "step " << i;
-    EXPECT_FALSE(common::is_synthetic_action(task.domain, step.action)) << "step " << i;
+    EXPECT_FALSE(blackboard::is_synthetic_action(task.domain, step.action)) << "step " << i;
     const bb::ActionSchema& action = task.domain.actions[step.action];
     ASSERT_EQ(step.binding.size(), action.parameters.size()) << "step " << i;
     for (std::size_t p = 0; p < action.parameters.size(); ++p) {
@@ -71,7 +71,7 @@ void expect_valid(const bb::PlanningTask& task, const std::vector<bb::GroundAtom
 ForwardSearchResult search(const bb::PlanningTask& task, const std::vector<bb::GroundAtom>& start,
                            const std::vector<GroundGoal>& goals,
                            const ForwardSearchLimits& limits = {}) {
-  return common::forward_search(task, start, goals, limits);
+  return guides::forward_search(task, start, goals, limits);
 }
 
 // Searches and replays; the plan found.
@@ -120,7 +120,7 @@ TEST(ForwardSearch, SkipsSyntheticActionsOfMethodPreconditions) {
   const bb::PlanningTask task = read_example("dinner/domain.hddl", "dinner/sandy.hddl");
   bool synthetic = false;
   for (bb::ActionId a = 0; a < task.domain.actions.size(); ++a)
-    synthetic = synthetic || common::is_synthetic_action(task.domain, a);
+    synthetic = synthetic || blackboard::is_synthetic_action(task.domain, a);
   ASSERT_TRUE(synthetic);
   const std::vector<GroundStep> plan = expect_solved(task, task.problem.init, problem_goals(task));
   EXPECT_TRUE(uses(task, plan, "dine"));
@@ -281,7 +281,7 @@ TEST(SharedBenchmarks, ForwardSearchSolvesMidSizedStripsProblems) {
   };
   for (const auto& [domain, problem] : problems) {
     bb::PlanningTask task = pddl::read_files(kBenchmarks / domain, kBenchmarks / problem);
-    common::prepare_hierarchical_task(task);
+    blackboard::prepare_hierarchical_task(task);
     const std::vector<GroundGoal> goals = problem_goals(task);
     const auto begin = std::chrono::steady_clock::now();
     const ForwardSearchResult result = search(task, task.problem.init, goals);

@@ -9,25 +9,25 @@
 #include <set>
 
 #include "plugins/best_first/plan_guide.h"
-#include "plugins/common/forward_search.h"
 #include "plugins/common/grounding.h"
+#include "plugins/guides/forward_search.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
 namespace {
 
 using best_first::PlanGuide;
-using Outcome = common::ForwardSearchResult::Outcome;
+using Outcome = guides::ForwardSearchResult::Outcome;
 
 class GoalVariablesGuide : public ::testing::Test {
  protected:
   bb::PlanningTask task_ = read_example("figure1/domain.pddl", "figure1/problem.pddl");
-  common::LiftedGoal goal_{task_.problem.goal_parameters, &task_.problem.goal};
+  guides::LiftedGoal goal_{task_.problem.goal_parameters, &task_.problem.goal};
 
   // The state after `plan` from init (deletes first, then adds).
-  std::set<bb::GroundAtom> run(const std::vector<common::GroundStep>& plan) const {
+  std::set<bb::GroundAtom> run(const std::vector<guides::GroundStep>& plan) const {
     std::set<bb::GroundAtom> state(task_.problem.init.begin(), task_.problem.init.end());
-    for (const common::GroundStep& step : plan) {
+    for (const guides::GroundStep& step : plan) {
       const bb::ActionSchema& action = task_.domain.actions[step.action];
       for (const bool positive : {false, true})
         for (const bb::Literal& effect : action.effects) {
@@ -48,8 +48,8 @@ class GoalVariablesGuide : public ::testing::Test {
 };
 
 TEST_F(GoalVariablesGuide, TheSearchFindsThePapersPlanAndTheInstanceItReaches) {
-  const common::ForwardSearchResult found =
-      common::forward_search(task_, task_.problem.init, goal_);
+  const guides::ForwardSearchResult found =
+      guides::forward_search(task_, task_.problem.init, goal_);
   ASSERT_EQ(found.outcome, Outcome::kFound);
   EXPECT_EQ(found.plan.size(), 2u);
   ASSERT_EQ(found.goal_binding.size(), 2u);
@@ -66,7 +66,7 @@ TEST_F(GoalVariablesGuide, AGoalThatHoldsAtTheStartNeedsNoStep) {
   std::vector<bb::GroundAtom> start = task_.problem.init;
   start.push_back(on("u1", "r3"));
   start.push_back(on("a", "c"));
-  const common::ForwardSearchResult found = common::forward_search(task_, start, goal_);
+  const guides::ForwardSearchResult found = guides::forward_search(task_, start, goal_);
   ASSERT_EQ(found.outcome, Outcome::kFound);
   EXPECT_TRUE(found.plan.empty());
   EXPECT_EQ(found.goal_binding,
@@ -80,8 +80,8 @@ TEST_F(GoalVariablesGuide, NoReachableInstanceExhaustsAtOnce) {
       {{predicate(task_, "on"), {bb::Term::parameter(0), bb::Term::constant(object(task_, "u1"))}},
        true}};
   const std::vector<bb::Parameter> x{task_.problem.goal_parameters[0]};
-  const common::ForwardSearchResult found =
-      common::forward_search(task_, task_.problem.init, common::LiftedGoal{x, &on_u1});
+  const guides::ForwardSearchResult found =
+      guides::forward_search(task_, task_.problem.init, guides::LiftedGoal{x, &on_u1});
   EXPECT_EQ(found.outcome, Outcome::kExhausted);
   EXPECT_EQ(found.expansions, 0u);
 }

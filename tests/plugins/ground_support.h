@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "plugins/common/forward_search.h"
+#include "plugins/guides/forward_search.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -19,11 +19,11 @@ inline bb::GroundAtom atom(const bb::PlanningTask& task, const std::string& pred
 }
 
 // The problem's :goal (whose terms are constants), none without one.
-inline std::vector<common::GroundGoal> problem_goals(const bb::PlanningTask& task) {
-  std::vector<common::GroundGoal> goals;
+inline std::vector<guides::GroundGoal> problem_goals(const bb::PlanningTask& task) {
+  std::vector<guides::GroundGoal> goals;
   if (!task.problem.has_goal) return goals;
   for (const bb::Literal& literal : task.problem.goal.literals) {
-    common::GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
+    guides::GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
     for (const bb::Term& term : literal.atom.args) goal.atom.args.push_back(term.index);
     goals.push_back(goal);
   }

@@ -9,10 +9,10 @@
 #include <functional>
 #include <thread>
 
-#include "plugins/common/heuristics.h"
-#include "plugins/common/relaxed_costs.h"
-#include "plugins/common/relaxed_plan.h"
-#include "plugins/common/task_costs.h"
+#include "plugins/heuristics/heuristics.h"
+#include "plugins/heuristics/relaxed_costs.h"
+#include "plugins/heuristics/relaxed_plan.h"
+#include "plugins/heuristics/task_costs.h"
 #include "plugins/reduce/reachability.h"
 #include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
@@ -20,9 +20,9 @@
 namespace ipem::plugins::testing {
 namespace {
 
-using common::kInfiniteCost;
-using common::RelaxedCosts;
-using common::TaskDecompositionCosts;
+using heuristics::kInfiniteCost;
+using heuristics::RelaxedCosts;
+using heuristics::TaskDecompositionCosts;
 
 // The specification of RelaxedCosts::estimate for a positive literal,
 // evaluated the slow way: every grounding the bindings still allow, with
@@ -280,15 +280,15 @@ TEST(RelaxedCostsEstimate, ConcurrentCallsAgree) {
 
 // ---- relaxed plans -------------------------------------------------------
 
-using common::relaxed_plan_cost;
-using common::RelaxedPlanScratch;
+using heuristics::relaxed_plan_cost;
+using heuristics::RelaxedPlanScratch;
 
 // The names of the actions of the last relaxed plan, sorted.
 std::vector<std::string> relaxed_plan_actions(const bb::PlanningTask& task,
                                               const RelaxedCosts& costs,
                                               const RelaxedPlanScratch& scratch) {
   std::vector<std::string> names;
-  for (common::AchieverId a : scratch.achievers())
+  for (heuristics::AchieverId a : scratch.achievers())
     names.push_back(task.domain.symbols.name(task.domain.actions[costs.achiever_action(a)].name));
   std::sort(names.begin(), names.end());
   return names;
@@ -301,12 +301,12 @@ TEST(RelaxedCostsAchievers, EachReachedAtomKeepsItsCheapestAchiever) {
   const auto p1 = costs.reached_atom(atom(task, "p1", {}));
   const auto start = costs.reached_atom(atom(task, "start", {}));
   ASSERT_TRUE(p2 && p1 && start);
-  EXPECT_EQ(costs.best_achiever(*start), common::kNoAchiever);  // init
+  EXPECT_EQ(costs.best_achiever(*start), heuristics::kNoAchiever);  // init
   EXPECT_EQ(costs.achiever_action(costs.best_achiever(*p2)), action(task, "two"));
-  EXPECT_EQ(std::vector<common::ReachedAtom>(
+  EXPECT_EQ(std::vector<heuristics::ReachedAtom>(
                 costs.achiever_preconditions(costs.best_achiever(*p2)).begin(),
                 costs.achiever_preconditions(costs.best_achiever(*p2)).end()),
-            std::vector<common::ReachedAtom>{*p1});
+            std::vector<heuristics::ReachedAtom>{*p1});
   EXPECT_EQ(costs.cost(*p2), 2.0);
   EXPECT_EQ(costs.ground(*p2), atom(task, "p2", {}));
   // twin(n1, n2) comes from connect(n1, n2) and link(n2, n1) from another
@@ -442,14 +442,15 @@ TEST(RelaxedPlan, DeterministicAcrossScratchesAndBuilds) {
   const double cost = relaxed_plan_cost(first, plan, literals, reused);
   ASSERT_LT(cost, kInfiniteCost);
   EXPECT_GE(cost, 1.0);
-  const std::vector<common::AchieverId> achievers(reused.achievers().begin(),
-                                                  reused.achievers().end());
+  const std::vector<heuristics::AchieverId> achievers(reused.achievers().begin(),
+                                                      reused.achievers().end());
   // Again on the used scratch, interleaved with another query.
   const std::vector<bb::GroundAtom> other{atom(task, "clear", {"t1"})};
   EXPECT_EQ(relaxed_plan_cost(first, other, reused), 2.0);
   EXPECT_EQ(relaxed_plan_cost(first, plan, literals, reused), cost);
-  EXPECT_EQ(std::vector<common::AchieverId>(reused.achievers().begin(), reused.achievers().end()),
-            achievers);
+  EXPECT_EQ(
+      std::vector<heuristics::AchieverId>(reused.achievers().begin(), reused.achievers().end()),
+      achievers);
   // Tables built twice pick the same achievers.
   RelaxedPlanScratch fresh;
   EXPECT_EQ(relaxed_plan_cost(second, plan, literals, fresh), cost);
@@ -493,7 +494,7 @@ TEST(TaskDecompositionCosts, Transport) {
     EXPECT_EQ(costs.network_min_primitive_steps(task.problem.htn), 4.0);
     EXPECT_EQ(costs.primitive_steps(action(task, "drive")), 1.0);
     // Method preconditions are bookkeeping, not steps of the solution.
-    const auto check = common::method_precondition_action(task.domain, method(task, "m-drive"));
+    const auto check = blackboard::method_precondition_action(task.domain, method(task, "m-drive"));
     ASSERT_TRUE(check.has_value());
     EXPECT_EQ(costs.primitive_steps(*check), 0.0);
   }
@@ -563,7 +564,7 @@ TEST(TaskDecompositionCosts, SyntheticSubtasksCostNothing) {
   // A method of loop whose only subtask is a synthetic action: loop then has
   // a decomposition of no real step, unless that action is unreachable.
   bb::PlanningTask task = read_text(kStairsDomain, kStairsProblem);
-  const auto check = common::method_precondition_action(task.domain, method(task, "m-wait"));
+  const auto check = blackboard::method_precondition_action(task.domain, method(task, "m-wait"));
   ASSERT_TRUE(check.has_value());
   bb::Method bookkeeping = task.domain.methods[method(task, "m-loop")];
   bookkeeping.name = task.domain.symbols.intern("m-loop-out");
@@ -584,8 +585,8 @@ TEST(HeuristicsCache, ComputesOncePerTaskForEveryThread) {
   const bb::PlanningTask first = read_text(kChainDomain, kChainProblem);
   const bb::PlanningTask second =
       read_example("transport/domain.hddl", "transport/two-packages.hddl");
-  const common::HeuristicsCache cache;
-  std::vector<std::shared_ptr<const common::TaskHeuristics>> seen(8);
+  const heuristics::HeuristicsCache cache;
+  std::vector<std::shared_ptr<const heuristics::TaskHeuristics>> seen(8);
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < seen.size(); ++i)
     threads.emplace_back([&, i] { seen[i] = cache.get(i % 2 == 0 ? first : second); });
@@ -595,9 +596,9 @@ TEST(HeuristicsCache, ComputesOncePerTaskForEveryThread) {
   EXPECT_EQ(seen[0]->relaxed.cost(atom(first, "joined", {})), 4.0);
   EXPECT_EQ(seen[1]->decomposition.min_primitive_steps(compound(second, "deliver")), 2.0);
 
-  const auto shared = common::shared_heuristics(first);
-  EXPECT_EQ(common::shared_heuristics(first), shared);
-  EXPECT_NE(common::shared_heuristics(second), shared);
+  const auto shared = heuristics::shared_heuristics(first);
+  EXPECT_EQ(heuristics::shared_heuristics(first), shared);
+  EXPECT_NE(heuristics::shared_heuristics(second), shared);
   EXPECT_EQ(shared->relaxed.cost(atom(first, "p3", {})), 3.0);
 }
 
@@ -607,7 +608,7 @@ const std::filesystem::path kBenchmarks = IPEM_SHARED_BENCHMARKS;
 
 void expect_every_goal_reachable(const std::string& domain, const std::string& problem) {
   bb::PlanningTask task = pddl::read_files(kBenchmarks / domain, kBenchmarks / problem);
-  common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
   const RelaxedCosts costs(task);
   ASSERT_TRUE(task.problem.has_goal);
   bb::Plan plan(task);
@@ -637,7 +638,7 @@ TEST(SharedBenchmarks, GripperMovesOnceInTheRelaxedPlan) {
     GTEST_SKIP() << "shared benchmarks not found at " << kBenchmarks;
   bb::PlanningTask task = pddl::read_files(kBenchmarks / "pddl/gripper/domain.pddl",
                                            kBenchmarks / "pddl/gripper/prob01.pddl");
-  common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
   const RelaxedCosts costs(task);
   bb::Plan plan(task);
   std::vector<const bb::PlanLiteral*> goals;

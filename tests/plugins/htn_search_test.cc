@@ -15,20 +15,20 @@
 #include <string>
 #include <vector>
 
-#include "plugins/common/htn_search.h"
-#include "plugins/common/method_preconditions.h"
+#include "blackboard/method_preconditions.h"
+#include "plugins/guides/htn_search.h"
 #include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
 namespace {
 
-using common::DecompositionNode;
-using common::ForwardSearchLimits;
-using common::GroundGoal;
-using common::HtnSearchResult;
-using common::kNoNode;
-using Outcome = common::ForwardSearchResult::Outcome;
+using guides::DecompositionNode;
+using guides::ForwardSearchLimits;
+using guides::GroundGoal;
+using guides::HtnSearchResult;
+using guides::kNoNode;
+using Outcome = guides::ForwardSearchResult::Outcome;
 using State = std::set<bb::GroundAtom>;
 
 std::vector<bb::ObjectId> values(const std::vector<bb::Term>& terms,
@@ -139,12 +139,12 @@ class Checker {
                      result_.nodes.at(node.children[s]), where);
     for (const auto& [a, b] : method.network.orderings)
       expect_ordered(node.children.at(a), node.children.at(b), where);
-    if (common::has_method_precondition(method)) {
+    if (blackboard::has_method_precondition(method)) {
       ASSERT_NE(node.precondition, kNoNode) << where;
       const DecompositionNode& pre = result_.nodes.at(node.precondition);
       EXPECT_TRUE(pre.primitive);
       EXPECT_EQ(std::optional<bb::ActionId>(pre.index),
-                common::method_precondition_action(task_.domain, node.method));
+                blackboard::method_precondition_action(task_.domain, node.method));
       EXPECT_EQ(pre.args, node.method_binding);
       for (std::uint32_t child : node.children) expect_ordered(node.precondition, child, where);
       visit(node.precondition);
@@ -197,7 +197,7 @@ HtnSearchResult solve_and_check(const bb::PlanningTask& task,
                                 const std::vector<bb::GroundAtom>& start,
                                 const ForwardSearchLimits& limits = {}) {
   const std::vector<GroundGoal> goals = problem_goals(task);
-  HtnSearchResult result = common::htn_search(task, start, goals, limits);
+  HtnSearchResult result = guides::htn_search(task, start, goals, limits);
   Checker(task, result).check(start, goals);
   return result;
 }
@@ -206,7 +206,7 @@ std::string action_names(const bb::PlanningTask& task, const HtnSearchResult& re
   std::string out;
   for (std::uint32_t id : result.sequence) {
     const DecompositionNode& node = result.nodes[id];
-    if (common::is_synthetic_action(task.domain, node.index)) continue;
+    if (blackboard::is_synthetic_action(task.domain, node.index)) continue;
     out += "(" + std::string(task.domain.symbols.name(task.domain.actions[node.index].name));
     for (bb::ObjectId o : node.args)
       out += " " + std::string(task.domain.symbols.name(task.problem.objects[o].name));
@@ -268,8 +268,8 @@ TEST(HtnSearch, UsesTheGivenStartState) {
 TEST(HtnSearch, IsDeterministic) {
   const bb::PlanningTask task =
       read_example("transport/domain.hddl", "transport/two-packages.hddl");
-  const HtnSearchResult a = common::htn_search(task, task.problem.init, {});
-  const HtnSearchResult b = common::htn_search(task, task.problem.init, {});
+  const HtnSearchResult a = guides::htn_search(task, task.problem.init, {});
+  const HtnSearchResult b = guides::htn_search(task, task.problem.init, {});
   ASSERT_EQ(a.outcome, Outcome::kFound);
   EXPECT_EQ(a.expansions, b.expansions);
   EXPECT_EQ(a.sequence, b.sequence);
@@ -287,7 +287,7 @@ TEST(HtnSearch, StopsAtTheExpansionLimit) {
   const bb::PlanningTask task =
       read_example("transport/domain.hddl", "transport/two-packages.hddl");
   const HtnSearchResult result =
-      common::htn_search(task, task.problem.init, {}, ForwardSearchLimits::at_most(1, 0));
+      guides::htn_search(task, task.problem.init, {}, ForwardSearchLimits::at_most(1, 0));
   EXPECT_EQ(result.outcome, Outcome::kLimit);
   EXPECT_LE(result.expansions, 1U);
   EXPECT_TRUE(result.sequence.empty());
@@ -306,20 +306,20 @@ TEST(HtnSearch, ExhaustsUnsolvableNetworks) {
   // b is broken: its only method's precondition fails.
   const bb::PlanningTask broken =
       read_text(kLampDomain, lamp_problem("(turn-on a) (turn-on b)", "(broken b)"));
-  EXPECT_EQ(common::htn_search(broken, broken.problem.init, {}).outcome, Outcome::kExhausted);
+  EXPECT_EQ(guides::htn_search(broken, broken.problem.init, {}).outcome, Outcome::kExhausted);
   // The second press of a finds it on.
   const bb::PlanningTask twice =
       read_text(kLampDomain, lamp_problem("(turn-on a) (turn-on a)", ""));
-  EXPECT_EQ(common::htn_search(twice, twice.problem.init, {}).outcome, Outcome::kExhausted);
+  EXPECT_EQ(guides::htn_search(twice, twice.problem.init, {}).outcome, Outcome::kExhausted);
   // The network never turns b on, which the goal wants.
   const bb::PlanningTask goal = read_text(kLampDomain, lamp_problem("(turn-on a)", "", "(on b)"));
-  EXPECT_EQ(common::htn_search(goal, goal.problem.init, problem_goals(goal)).outcome,
+  EXPECT_EQ(guides::htn_search(goal, goal.problem.init, problem_goals(goal)).outcome,
             Outcome::kExhausted);
   // Solvable from init, not from a start where a is broken.
   const bb::PlanningTask start = read_text(kLampDomain, lamp_problem("(turn-on a)", ""));
-  EXPECT_EQ(common::htn_search(start, start.problem.init, {}).outcome, Outcome::kFound);
+  EXPECT_EQ(guides::htn_search(start, start.problem.init, {}).outcome, Outcome::kFound);
   const std::vector<bb::GroundAtom> a_broken{atom(start, "broken", {"a"})};
-  EXPECT_EQ(common::htn_search(start, a_broken, {}).outcome, Outcome::kExhausted);
+  EXPECT_EQ(guides::htn_search(start, a_broken, {}).outcome, Outcome::kExhausted);
 }
 
 // ---- the shared IPC benchmarks -------------------------------------------
@@ -341,15 +341,15 @@ TEST(HtnSearchBenchmarks, SolvesTheFirstProblems) {
       SCOPED_TRACE(collection + "/" + problem);
       bb::PlanningTask task = pddl::read_files(root / collection / "domain.hddl",
                                                root / collection / (problem + ".hddl"));
-      common::prepare_hierarchical_task(task);
+      blackboard::prepare_hierarchical_task(task);
       const auto begin = std::chrono::steady_clock::now();
       const std::vector<GroundGoal> goals = problem_goals(task);
-      const HtnSearchResult result = common::htn_search(task, task.problem.init, goals);
+      const HtnSearchResult result = guides::htn_search(task, task.problem.init, goals);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
       std::size_t steps = 0;
       for (std::uint32_t id : result.sequence)
-        if (!common::is_synthetic_action(task.domain, result.nodes[id].index)) ++steps;
+        if (!blackboard::is_synthetic_action(task.domain, result.nodes[id].index)) ++steps;
       std::cout << collection << "/" << problem << ": outcome " << static_cast<int>(result.outcome)
                 << ", " << steps << " steps, " << result.expansions << " expansions, " << seconds
                 << " s\n";

@@ -11,21 +11,21 @@
 #include <utility>
 #include <vector>
 
-#include "plugins/common/ground_search.h"
-#include "plugins/common/ground_task.h"
-#include "plugins/common/invariants.h"
-#include "plugins/common/landmark_count.h"
-#include "plugins/common/landmarks.h"
+#include "plugins/guides/ground_search.h"
+#include "plugins/guides/ground_task.h"
+#include "plugins/guides/invariants.h"
+#include "plugins/guides/landmark_count.h"
+#include "plugins/guides/landmarks.h"
 #include "tests/plugins/ground_support.h"
 #include "tests/plugins/plugin_test_support.h"
 
 namespace ipem::plugins::testing {
 namespace {
 
-namespace ground = common::ground;
-using common::Invariant;
-using common::InvariantPart;
-using common::kNoPosition;
+namespace ground = guides::ground;
+using guides::Invariant;
+using guides::InvariantPart;
+using guides::kNoPosition;
 
 // An invariant written as "predicate/positions of the parameters/counted"
 // per part, e.g. {"on/1/0", "clear/0/-"}.
@@ -44,7 +44,7 @@ std::set<std::string> describe(const bb::PlanningTask& task, const Invariant& in
 
 std::set<std::set<std::string>> invariants_of(const bb::PlanningTask& task) {
   std::set<std::set<std::string>> found;
-  for (const Invariant& invariant : common::find_invariants(task.domain))
+  for (const Invariant& invariant : guides::find_invariants(task.domain))
     found.insert(describe(task, invariant));
   return found;
 }

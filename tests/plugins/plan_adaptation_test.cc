@@ -35,17 +35,17 @@ class AdaptArm : public ::testing::Test {
   std::optional<AdaptedSequence> adapt() {
     const std::vector<bb::GroundAtom> cwd = best_first::atoms_to_expect(plan_);
     if (!space_ || !space_->covers(cwd)) {
-      const std::optional<std::vector<common::GroundGoal>> goals = best_first::ground_goals(plan_);
+      const std::optional<std::vector<guides::GroundGoal>> goals = best_first::ground_goals(plan_);
       EXPECT_TRUE(goals);
-      space_ = common::SearchSpace::build(task_, cwd, *goals);
+      space_ = guides::SearchSpace::build(task_, cwd, *goals);
       EXPECT_TRUE(space_);
       if (!space_) return std::nullopt;
     }
     return best_first::adapt_plan(plan_, *space_, {}, {}, AdaptationLimits{});
   }
 
-  common::GroundStep ground(const std::string& action_name, const std::vector<std::string>& args) {
-    common::GroundStep step{action(task_, action_name), {}};
+  guides::GroundStep ground(const std::string& action_name, const std::vector<std::string>& args) {
+    guides::GroundStep step{action(task_, action_name), {}};
     for (const std::string& arg : args) step.binding.push_back(object(task_, arg));
     return step;
   }
@@ -58,7 +58,7 @@ class AdaptArm : public ::testing::Test {
 
   bb::PlanningTask task_ = read_example("blocks-arm/domain.pddl", "blocks-arm/stack-two.pddl");
   bb::Plan plan_{task_};
-  std::unique_ptr<common::SearchSpace> space_;
+  std::unique_ptr<guides::SearchSpace> space_;
   bb::StepId pick_ = 0;
   bb::StepId stack_ = 0;
 };
@@ -67,7 +67,7 @@ TEST_F(AdaptArm, AnUnchangedWorldKeepsThePlanAsItIs) {
   const std::optional<AdaptedSequence> adapted = adapt();
   ASSERT_TRUE(adapted);
   EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kNone);
-  EXPECT_EQ(adapted->steps, (std::vector<common::GroundStep>{ground("pick-up", {"a"}),
+  EXPECT_EQ(adapted->steps, (std::vector<guides::GroundStep>{ground("pick-up", {"a"}),
                                                              ground("stack", {"a", "b"})}));
   EXPECT_EQ(adapted->plan_steps, (std::vector<bb::StepId>{pick_, stack_}));
   EXPECT_TRUE(adapted->dropped.empty());
@@ -85,7 +85,7 @@ TEST_F(AdaptArm, ABlockDroppedOnTheFirstBlockIsBridgedBeforeIt) {
   ASSERT_TRUE(adapted);
   EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kBridged);
   EXPECT_EQ(adapted->bridge_length, 2u);
-  EXPECT_EQ(adapted->steps, (std::vector<common::GroundStep>{
+  EXPECT_EQ(adapted->steps, (std::vector<guides::GroundStep>{
                                 ground("unstack", {"c", "a"}), ground("put-down", {"c"}),
                                 ground("pick-up", {"a"}), ground("stack", {"a", "b"})}));
   EXPECT_EQ(adapted->plan_steps,
@@ -166,14 +166,14 @@ TEST_F(AdaptArm, AStepThatCanNeverApplyAgainIsReplacedAndDropped) {
   std::vector<bb::GroundAtom> cwd;
   for (bb::CwdFactId f = 0; f < plan_.cwd_slot_count(); ++f)
     if (plan_.cwd_fact_alive(f)) cwd.push_back(plan_.cwd_fact(f));
-  common::ground::State state = space_->state(cwd);
-  for (const common::GroundStep& step : adapted->steps) {
+  guides::ground::State state = space_->state(cwd);
+  for (const guides::GroundStep& step : adapted->steps) {
     const std::optional<std::uint32_t> a = space_->action(step.action, step.binding);
     ASSERT_TRUE(a);
-    ASSERT_TRUE(common::ground::applicable(space_->ground(), *a, state.data()));
-    common::ground::apply(space_->ground(), *a, state.data());
+    ASSERT_TRUE(guides::ground::applicable(space_->ground(), *a, state.data()));
+    guides::ground::apply(space_->ground(), *a, state.data());
   }
-  EXPECT_TRUE(common::ground::is_goal(space_->goals(), state.data()));
+  EXPECT_TRUE(guides::ground::is_goal(space_->goals(), state.data()));
   // Whichever window it bridged, the old steps are the plan's own: a bridge
   // that does pick-up a and stack a b again keeps those plan steps rather
   // than dropping them for twins.
@@ -198,7 +198,7 @@ TEST_F(AdaptArm, ARestPlannedAgainKeepsTheOldStepsItRedoes) {
   AdaptationLimits limits;
   limits.bridge_expansions = 0;  // no bridge: the tail planned again
   const std::vector<bb::GroundAtom> cwd = best_first::atoms_to_expect(plan_);
-  space_ = common::SearchSpace::build(task_, cwd, *best_first::ground_goals(plan_));
+  space_ = guides::SearchSpace::build(task_, cwd, *best_first::ground_goals(plan_));
   ASSERT_TRUE(space_);
   const std::optional<AdaptedSequence> adapted =
       best_first::adapt_plan(plan_, *space_, {}, {}, limits);
@@ -222,7 +222,7 @@ TEST(AdaptHierarchical, AnHtnPlanIsNotAdapted) {
       read_example("transport/domain.hddl", "transport/two-packages.hddl");
   bb::Plan plan(task);
   std::vector<bb::GroundAtom> cwd(task.problem.init.begin(), task.problem.init.end());
-  std::unique_ptr<common::SearchSpace> space = common::SearchSpace::build(task, cwd, {});
+  std::unique_ptr<guides::SearchSpace> space = guides::SearchSpace::build(task, cwd, {});
   ASSERT_TRUE(space);
   EXPECT_FALSE(best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{}));
 }

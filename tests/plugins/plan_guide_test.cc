@@ -19,7 +19,7 @@ class GuideSussman : public ::testing::Test {
   bb::Plan plan_{task_};
   bb::ActionId move_ = action(task_, "move");
 
-  common::GroundStep move(const std::string& b, const std::string& from, const std::string& to) {
+  guides::GroundStep move(const std::string& b, const std::string& from, const std::string& to) {
     return {move_, {object(task_, b), object(task_, from), object(task_, to)}};
   }
   // The optimal plan: c off a, b onto c, a onto b.
@@ -97,7 +97,7 @@ TEST(Guide, NoGuideWithoutRoomToSearch) {
   const bb::PlanningTask blocks = read_example("blocks/domain.pddl", "blocks/sussman.pddl");
   const bb::Plan plan{blocks};
   EXPECT_FALSE(
-      best_first::make_plan_guide(plan, common::ForwardSearchLimits::at_most(0, 0)).has_value());
+      best_first::make_plan_guide(plan, guides::ForwardSearchLimits::at_most(0, 0)).has_value());
 }
 
 // On an HTN problem the guide is a decomposition: the initial network

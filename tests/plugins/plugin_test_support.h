@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
 #include "blackboard/plan.h"
 #include "knowledge_sources/plugin_api.h"
-#include "plugins/common/method_preconditions.h"
+#include "pddl/reader.h"
 #include "plugins/expand/expand.h"
 #include "plugins/linearize/linearize.h"
 #include "plugins/reduce/reduce.h"
@@ -31,13 +31,13 @@ inline std::filesystem::path example(const std::string& relative) {
 // Reads an example and prepares it as the planner does.
 inline bb::PlanningTask read_example(const std::string& domain, const std::string& problem) {
   bb::PlanningTask task = pddl::read_files(example(domain), example(problem));
-  common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
   return task;
 }
 
 inline bb::PlanningTask read_text(std::string_view domain, std::string_view problem) {
   bb::PlanningTask task = pddl::read_strings(domain, problem);
-  common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
   return task;
 }
 

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "plugins/common/flaw_classes.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "tests/plugins/execution_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -76,11 +76,11 @@ class RetractRangeArm : public ::testing::Test {
 TEST_F(RetractRangeArm, InfoDeclaresTheFlawClassFixesAndOption) {
   const ks::KnowledgeSourceInfo& info = retract_->info();
   EXPECT_EQ(info.name, "retract-range");
-  EXPECT_EQ(info.flaw_class, common::kContestedRange);
+  EXPECT_EQ(info.flaw_class, knowledge_sources::kContestedRange);
   EXPECT_EQ(info.fix_kinds, (std::vector<std::string>{"keep", "retract"}));
   ASSERT_EQ(info.options.size(), 1u);
   EXPECT_EQ(info.options[0].name, "codesignation");
-  EXPECT_TRUE(common::is_execution_class(info.flaw_class));
+  EXPECT_TRUE(knowledge_sources::is_execution_class(info.flaw_class));
   EXPECT_FALSE(info.may_report_dead_ends);
 }
 

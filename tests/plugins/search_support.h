@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
+#include "blackboard/method_preconditions.h"
 #include "blackboard/plan.h"
 #include "blackboard/plan_graph.h"
 #include "blackboard/plan_names.h"
 #include "blackboard/well_formed.h"
 #include "knowledge_sources/plugin_api.h"
-#include "plugins/common/method_preconditions.h"
 
 namespace ipem::plugins::testing {
 
@@ -162,7 +162,7 @@ inline Simulation simulate(bb::Plan& plan) {
       if (!effect.positive) state.erase(ground(effect));
     for (const bb::PlanLiteral& effect : plan.effects(s))
       if (effect.positive) state.insert(ground(effect));
-    if (!common::is_synthetic_action(domain, plan.schema(s)))
+    if (!blackboard::is_synthetic_action(domain, plan.schema(s)))
       out.ground_plan.push_back(names.step(s));
   }
   plan.undo_to(mark);

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
 #include "knowledge_sources/registry.h"
+#include "pddl/reader.h"
 #include "scheduler/scheduler.h"
 
 IPEM_DECLARE_STATIC_PLUGIN(reduce);

@@ -15,9 +15,9 @@
 #include <utility>
 #include <vector>
 
+#include "knowledge_sources/flaw_classes.h"
 #include "knowledge_sources/guard.h"
 #include "knowledge_sources/plugin_api.h"
-#include "plugins/common/flaw_classes.h"
 #include "scheduler/executive.h"
 #include "scheduler/executive_test_support.h"  // tests/scheduler
 
@@ -82,7 +82,7 @@ class ExecutionConflicts : public ::testing::TestWithParam<std::string> {
         ks::make_guarded_knowledge_sources(registry, settings.knowledge_source_settings);
     const ks::GuardedKnowledgeSource* linearize = nullptr;
     for (const ks::GuardedKnowledgeSource& source : sources)
-      if (source.info().flaw_class == plugins::common::kUnresolvedConflict) linearize = &source;
+      if (source.info().flaw_class == knowledge_sources::kUnresolvedConflict) linearize = &source;
     EXPECT_NE(linearize, nullptr);
     if (linearize == nullptr) return 0;
 

@@ -14,7 +14,7 @@
 // simulated world, the same seed gives the same events again, and the
 // default strategy reaches the goals of every seed whose goals stay
 // reachable: a run that ends without them fails unless an independent
-// ground search (common::forward_search, or common::htn_search for the
+// ground search (guides::forward_search, or guides::htn_search for the
 // initial task network) finds no plan from the world as the run left it.
 //
 // The number of seeds: IPEM_PROPERTY_SEEDS in the environment, else fewer
@@ -40,13 +40,13 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
 #include "blackboard/well_formed.h"
 #include "knowledge_sources/registry.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/forward_search.h"
-#include "plugins/common/htn_search.h"
-#include "plugins/common/method_preconditions.h"
+#include "plugins/guides/forward_search.h"
+#include "plugins/guides/htn_search.h"
 #include "scheduler/executive.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
@@ -316,21 +316,21 @@ bool goals_reachable(const bb::PlanningTask& prepared, const std::set<bb::Ground
   }
   const std::vector<bb::GroundAtom> state(world.begin(), world.end());
   const bb::Problem& problem = task.problem;
-  const auto limits = plugins::common::ForwardSearchLimits::at_most(200000, 0);
-  using Outcome = plugins::common::ForwardSearchResult::Outcome;
+  const auto limits = plugins::guides::ForwardSearchLimits::at_most(200000, 0);
+  using Outcome = plugins::guides::ForwardSearchResult::Outcome;
   if (!problem.goal_parameters.empty()) {
-    const plugins::common::LiftedGoal goal{problem.goal_parameters, &problem.goal};
-    return plugins::common::forward_search(task, state, goal, limits).outcome == Outcome::kFound;
+    const plugins::guides::LiftedGoal goal{problem.goal_parameters, &problem.goal};
+    return plugins::guides::forward_search(task, state, goal, limits).outcome == Outcome::kFound;
   }
-  std::vector<plugins::common::GroundGoal> goals;
+  std::vector<plugins::guides::GroundGoal> goals;
   for (const bb::Literal& literal : problem.goal.literals) {
-    plugins::common::GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
+    plugins::guides::GroundGoal goal{{literal.atom.predicate, {}}, literal.positive};
     for (const bb::Term& term : literal.atom.args) goal.atom.args.push_back(term.index);
     goals.push_back(std::move(goal));
   }
   if (problem.has_htn)
-    return plugins::common::htn_search(task, state, goals, limits).outcome == Outcome::kFound;
-  return plugins::common::forward_search(task, state, goals, limits).outcome == Outcome::kFound;
+    return plugins::guides::htn_search(task, state, goals, limits).outcome == Outcome::kFound;
+  return plugins::guides::forward_search(task, state, goals, limits).outcome == Outcome::kFound;
 }
 
 // What a run did, as far as determinism is concerned.
@@ -350,7 +350,7 @@ struct RunRecord {
 RunRecord run_and_check(const RandomRun& run, const std::string& strategy_name) {
   const bb::PlanningTask& original = *run.problem->task;
   bb::PlanningTask task = original;  // the executive's, prepared; the world keeps the original
-  plugins::common::prepare_hierarchical_task(task);
+  blackboard::prepare_hierarchical_task(task);
 
   ks::Registry registry;
   plugins::register_builtin_plugins(registry);

@@ -11,10 +11,10 @@
 #include <string_view>
 #include <vector>
 
+#include "blackboard/method_preconditions.h"
 #include "blackboard/plan.h"
 #include "knowledge_sources/registry.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/method_preconditions.h"
 #include "scheduler/executive.h"
 #include "sim/scenario.h"
 #include "sim/simulator.h"
@@ -42,7 +42,7 @@ struct ExecutiveRun {
                std::vector<std::string> strategy_settings = {}, ExecutiveOptions options = {},
                const std::function<void(knowledge_sources::Registry&)>& add_plugins = {})
       : scenario(std::move(read)), task(*scenario.task) {
-    plugins::common::prepare_hierarchical_task(task);
+    blackboard::prepare_hierarchical_task(task);
     plugins::register_builtin_plugins(registry);
     if (add_plugins) add_plugins(registry);
     std::shared_ptr<const knowledge_sources::Strategy> chosen =

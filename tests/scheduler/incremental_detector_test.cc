@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
 #include "knowledge_sources/registry.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/method_preconditions.h"
 #include "scheduler/flaw_detector.h"
 
 namespace ipem::scheduler {
@@ -41,7 +41,7 @@ struct Fixture {
   Fixture(const std::string& domain, const std::string& problem,
           const std::vector<std::string>& settings = {})
       : task(pddl::read_files(example(domain), example(problem))) {
-    plugins::common::prepare_hierarchical_task(task);
+    blackboard::prepare_hierarchical_task(task);
     plugins::register_builtin_plugins(registry);
     sources = ks::make_guarded_knowledge_sources(registry, settings);
     for (const ks::GuardedKnowledgeSource& source : sources) list.push_back(&source);

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "blackboard/plan_names.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "knowledge_sources/guard.h"
-#include "plugins/common/flaw_classes.h"
 #include "scheduler/executive.h"
 #include "scheduler/executive_test_support.h"  // tests/scheduler
 
@@ -339,7 +339,7 @@ TEST_P(FigureTwo, AskRunsBeforeGetWhoseHeldFlawsReturnOnceTheAnswerIsSensed) {
   for (const Rated& r : held) {
     EXPECT_TRUE(r.held) << r.text << " is not held while ASK runs";
     get_held =
-        get_held || (r.flaw_class == plugins::common::kUnexpandedAction && r.flaw.key[0] == get);
+        get_held || (r.flaw_class == knowledge_sources::kUnexpandedAction && r.flaw.key[0] == get);
   }
   EXPECT_TRUE(get_held) << "GET's expansion is held until the answer";
   // No expansion of GET before the answer.

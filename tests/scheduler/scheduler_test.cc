@@ -16,12 +16,12 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
-#include "blackboard/solution/extract.h"
-#include "blackboard/solution/plan_writer.h"
-#include "blackboard/solution/validator.h"
+#include "blackboard/method_preconditions.h"
 #include "knowledge_sources/registry.h"
-#include "plugins/common/method_preconditions.h"
+#include "pddl/reader.h"
+#include "solution/extract.h"
+#include "solution/plan_writer.h"
+#include "solution/validator.h"
 
 IPEM_DECLARE_STATIC_PLUGIN(reduce);
 IPEM_DECLARE_STATIC_PLUGIN(linearize);
@@ -77,7 +77,7 @@ struct Outcome {
 class PlannerRun {
  public:
   explicit PlannerRun(bb::PlanningTask task) : task_(std::move(task)) {
-    plugins::common::prepare_hierarchical_task(task_);
+    blackboard::prepare_hierarchical_task(task_);
     registry_.register_static(IPEM_STATIC_PLUGIN_INFO(reduce)());
     registry_.register_static(IPEM_STATIC_PLUGIN_INFO(linearize)());
     registry_.register_static(IPEM_STATIC_PLUGIN_INFO(expand)());

@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "blackboard/method_preconditions.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "knowledge_sources/registry.h"
+#include "pddl/reader.h"
 #include "plugins/builtin/builtin_plugins.h"
-#include "plugins/common/flaw_classes.h"
-#include "plugins/common/method_preconditions.h"
 #include "scheduler/scheduler.h"
 #include "tests/scheduler/executive_test_support.h"
 
@@ -42,14 +42,14 @@ struct Planning {
            const std::vector<std::string>& strategy_settings, bool all_sources, int threads,
            std::vector<ks::GuardedKnowledgeSource> extra = {}, bool verify = true)
       : task(pddl::read_files(example(domain), example(problem))) {
-    plugins::common::prepare_hierarchical_task(task);
+    blackboard::prepare_hierarchical_task(task);
     plugins::register_builtin_plugins(registry);
     const std::shared_ptr<const ks::Strategy> chosen =
         registry.create_strategy(*registry.find_strategy(strategy), strategy_settings);
     std::vector<ks::GuardedKnowledgeSource> sources;
     for (ks::GuardedKnowledgeSource& source : ks::make_guarded_knowledge_sources(
              registry, chosen->search_settings().knowledge_source_settings))
-      if (all_sources || !plugins::common::is_execution_class(source.info().flaw_class))
+      if (all_sources || !knowledge_sources::is_execution_class(source.info().flaw_class))
         sources.push_back(std::move(source));
     for (ks::GuardedKnowledgeSource& source : extra) sources.push_back(std::move(source));
     plan = std::make_unique<bb::Plan>(task);

@@ -76,7 +76,7 @@ run(install_sdk COMMAND ${CMAKE_COMMAND} --install "${IPEM_BINARY_DIR}" --prefix
 file(GLOB_RECURSE config_files "${prefix}/*/ipemConfig.cmake")
 file(GLOB_RECURSE builtin_plugins "${prefix}/lib/ipem/plugins/*.so")
 foreach(file bin/ipem bin/ipem-sim-world include/ipem/knowledge_sources/plugin_api.h
-             include/ipem/blackboard/plan.h include/ipem/blackboard/pddl/reader.h
+             include/ipem/blackboard/plan.h include/ipem/pddl/reader.h
              include/ipem/conformance/conformance.h include/ipem/conformance/gtest.h
              include/ipem/knowledge_sources/registry.h
              share/ipem/examples/scenarios/figure1.scenario

@@ -38,7 +38,7 @@
 #include <utility>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "sim/world_process/world_server.h"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "blackboard/pddl/diagnostic.h"
+#include "pddl/diagnostic.h"
 #include "scenario_test_support.h"
 #include "sim/scenario.h"
 

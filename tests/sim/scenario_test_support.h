@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "blackboard/pddl/diagnostic.h"
+#include "pddl/diagnostic.h"
 #include "sim/scenario.h"
 
 namespace ipem::sim::testing {

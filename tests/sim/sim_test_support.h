@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/schema.h"
+#include "pddl/reader.h"
 #include "sim/effector.h"
 #include "sim/settings.h"
 #include "sim/world.h"

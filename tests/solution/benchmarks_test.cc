@@ -4,9 +4,9 @@
 
 #include <filesystem>
 
-#include "blackboard/pddl/reader.h"
-#include "blackboard/solution/plan_reader.h"
-#include "blackboard/solution/validator.h"
+#include "pddl/reader.h"
+#include "solution/plan_reader.h"
+#include "solution/validator.h"
 
 namespace ipem::solution {
 namespace {

@@ -4,10 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "blackboard/pddl/reader.h"
-#include "blackboard/solution/extract.h"
-#include "blackboard/solution/plan_writer.h"
-#include "blackboard/solution/validator.h"
+#include "pddl/reader.h"
+#include "solution/extract.h"
+#include "solution/plan_writer.h"
+#include "solution/validator.h"
 #include "tests/solution/plan_building.h"
 
 namespace ipem::solution {

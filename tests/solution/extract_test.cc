@@ -1,11 +1,11 @@
 // Extracting ground solutions from partial plans built through Plan's API,
 // and checking that the validator accepts what comes out.
-#include "blackboard/solution/extract.h"
+#include "solution/extract.h"
 
 #include <gtest/gtest.h>
 
-#include "blackboard/solution/plan_writer.h"
-#include "blackboard/solution/validator.h"
+#include "solution/plan_writer.h"
+#include "solution/validator.h"
 #include "tests/solution/plan_building.h"
 #include "tests/solution/solution_test_support.h"
 

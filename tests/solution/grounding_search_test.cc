@@ -1,6 +1,6 @@
 // The constraint search behind grounding, on bare domains: differences,
 // forbidden tuples, backtracking and what a failure reports.
-#include "blackboard/solution/grounding_search.h"
+#include "solution/grounding_search.h"
 
 #include <gtest/gtest.h>
 

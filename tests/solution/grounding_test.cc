@@ -1,11 +1,11 @@
 // Grounding codesignation classes: constants, a choice the pairwise store
 // cannot make alone, and the refusal when no choice keeps every separation.
-#include "blackboard/solution/grounding.h"
+#include "solution/grounding.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "blackboard/solution/extract.h"
+#include "solution/extract.h"
 #include "tests/solution/plan_building.h"
 #include "tests/solution/solution_test_support.h"
 

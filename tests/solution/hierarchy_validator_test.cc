@@ -2,7 +2,7 @@
 // and plans broken in each way the rules name, with their exact verdicts.
 #include <gtest/gtest.h>
 
-#include "blackboard/pddl/reader.h"
+#include "pddl/reader.h"
 #include "tests/solution/solution_test_support.h"
 
 namespace ipem::solution {

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "blackboard/solution/plan_reader.h"
+#include "solution/plan_reader.h"
 #include "tests/solution/solution_test_support.h"
 
 namespace ipem::solution {

@@ -2,7 +2,7 @@
 // its exact message.
 #include <gtest/gtest.h>
 
-#include "blackboard/solution/plan_reader.h"
+#include "solution/plan_reader.h"
 #include "tests/solution/solution_test_support.h"
 
 namespace ipem::solution {

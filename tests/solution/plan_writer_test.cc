@@ -5,7 +5,7 @@
 #include <cctype>
 #include <ostream>
 
-#include "blackboard/solution/plan_writer.h"
+#include "solution/plan_writer.h"
 #include "tests/solution/solution_test_support.h"
 
 namespace ipem::solution {

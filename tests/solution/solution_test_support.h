@@ -8,10 +8,10 @@
 #include <functional>
 #include <string>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/schema.h"
-#include "blackboard/solution/plan_reader.h"
-#include "blackboard/solution/validator.h"
+#include "pddl/reader.h"
+#include "solution/plan_reader.h"
+#include "solution/validator.h"
 
 namespace ipem::solution::testing {
 

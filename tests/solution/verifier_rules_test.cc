@@ -10,11 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
-#include "blackboard/solution/network_order.h"
-#include "blackboard/solution/plan_reader.h"
-#include "blackboard/solution/plan_writer.h"
-#include "blackboard/solution/validator.h"
+#include "pddl/reader.h"
+#include "solution/network_order.h"
+#include "solution/plan_reader.h"
+#include "solution/plan_writer.h"
+#include "solution/validator.h"
 #include "solution_test_support.h"
 
 namespace ipem::solution {

@@ -12,10 +12,10 @@
 #include <string_view>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/plan.h"
 #include "conformance/gtest.h"
 #include "knowledge_sources/plugin_api.h"
+#include "pddl/reader.h"
 #include "twin_steps.h"
 
 namespace {

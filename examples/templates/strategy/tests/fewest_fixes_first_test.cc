@@ -11,11 +11,11 @@
 #include <string_view>
 #include <vector>
 
-#include "blackboard/pddl/reader.h"
 #include "blackboard/plan.h"
 #include "conformance/gtest.h"
 #include "fewest_fixes_first.h"
 #include "knowledge_sources/plugin_api.h"
+#include "pddl/reader.h"
 
 namespace {
 
