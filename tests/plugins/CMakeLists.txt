@@ -3,6 +3,9 @@ ipem_add_test(plugins_tests
     reduce_test.cc
     closed_world_test.cc
     reachability_test.cc
+    relaxed_costs_test.cc
+    relaxed_plan_test.cc
+    task_costs_test.cc
     heuristics_test.cc
     landmarks_test.cc
     forward_search_test.cc
