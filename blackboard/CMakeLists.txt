@@ -14,6 +14,7 @@ add_library(ipem_blackboard STATIC
   plan_ranges.cc
   well_formed.cc
   plan_graph.cc
+  topological_order.cc
 )
 target_link_libraries(ipem_blackboard PUBLIC ipem_options Boost::boost)
 

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
+#include <numeric>
+
+#include "blackboard/topological_order.h"
 
 namespace ipem::blackboard {
 
@@ -168,16 +171,12 @@ void OrderGraph::recompute_rows(const std::vector<std::uint64_t>& stale_successo
   const Adjacency out(nodes, edges_, /*forward=*/true);
   const Adjacency in(nodes, edges_, /*forward=*/false);
 
-  // Kahn's algorithm; the edges are acyclic by construction.
-  std::vector<std::uint32_t> indegree(nodes, 0);
-  for (const auto& edge : edges_) ++indegree[edge.second];
-  std::vector<StepId> order;
-  order.reserve(nodes);
-  for (StepId n = 0; n < nodes; ++n)
-    if (indegree[n] == 0) order.push_back(n);
-  for (std::size_t head = 0; head < order.size(); ++head)
-    for (StepId next : out.of(order[head]))
-      if (--indegree[next] == 0) order.push_back(next);
+  // Every node, removed ones too (their rows are cleared here); the edges
+  // are acyclic by construction. Any topological order gives the same rows,
+  // so the linear-time one.
+  std::vector<StepId> all(nodes);
+  std::iota(all.begin(), all.end(), StepId{0});
+  const std::vector<StepId> order = topological_order(all, edges_, TieBreak::kFirstReady);
   assert(order.size() == nodes);
 
   // A node's successor row is the union over its direct successors, which

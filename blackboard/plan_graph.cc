@@ -1,7 +1,5 @@
 #include "blackboard/plan_graph.h"
 
-#include <functional>
-#include <queue>
 #include <stdexcept>
 #include <string>
 
@@ -9,6 +7,7 @@
 #include <boost/property_map/function_property_map.hpp>
 
 #include "blackboard/plan_names.h"
+#include "blackboard/topological_order.h"
 
 namespace ipem::blackboard {
 namespace {
@@ -57,26 +56,10 @@ PlanBoostGraph make_plan_graph(const Plan& plan, bool with_ranges) {
 }
 
 std::vector<StepId> topological_order(const Plan& plan) {
-  const PlanBoostGraph graph = make_plan_graph(plan);
-  const std::size_t n = boost::num_vertices(graph);
-  std::vector<std::size_t> waiting(n);  // unplaced predecessors
-  // Vertices are in ascending step order, so the smallest vertex is the
-  // smallest step.
-  std::priority_queue<Vertex, std::vector<Vertex>, std::greater<>> ready;
-  for (Vertex v = 0; v < n; ++v) {
-    waiting[v] = boost::in_degree(v, graph);
-    if (waiting[v] == 0) ready.push(v);
-  }
-  std::vector<StepId> order;
-  order.reserve(n);
-  while (!ready.empty()) {
-    const Vertex v = ready.top();
-    ready.pop();
-    order.push_back(graph[v].step);
-    for (const Edge& e : boost::make_iterator_range(boost::out_edges(v, graph)))
-      if (--waiting[boost::target(e, graph)] == 0) ready.push(boost::target(e, graph));
-  }
-  if (order.size() != n) throw std::logic_error("topological_order: the plan's orders are cyclic");
+  const std::vector<StepId> live = plan.live_steps();
+  std::vector<StepId> order = topological_order(live, plan.orders().edges());
+  if (order.size() != live.size())
+    throw std::logic_error("topological_order: the plan's orders are cyclic");
   return order;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
-// The plan's steps and orders as a Boost.Graph, for linearizations and for
-// the Graphviz picture of a plan (`ipem plan --dot`, debugging).
+// The plan's steps and orders as a Boost.Graph, for the Graphviz picture of
+// a plan (`ipem plan --dot`, debugging), and the plan's deterministic
+// linearization (topological_order.h's order over its live steps).
 
 #include <ostream>
 #include <vector>

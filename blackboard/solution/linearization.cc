@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "blackboard/solution/synthetic_actions.h"
+#include "blackboard/topological_order.h"
 
 namespace ipem::solution {
 
@@ -19,22 +20,20 @@ namespace {
 // prefix, then the method's name.
 constexpr std::string_view kMethodPreconditionPrefix = "__method_precondition_";
 
-// One linearization: Kahn's algorithm over the live steps and their
-// explicit orders, with the choice rule of linearization.h.
+// One linearization: blackboard::topological_order over the live steps and
+// their explicit orders, with the choice rule of linearization.h.
 class Linearizer {
  public:
+  using Ready = std::set<bb::OrderNode>;  // the steps topological_order offers
+
   explicit Linearizer(const bb::Plan& plan)
       : plan_(plan),
-        successors_(plan.step_count()),
         predecessors_(plan.step_count()),
-        waiting_(plan.step_count(), 0),
         synthetic_(plan.step_count(), false),
         checked_task_(plan.step_count(), bb::kNoStep) {
     for (const auto& [before, after] : plan.orders().edges()) {
       if (!plan.alive(before) || !plan.alive(after)) continue;
-      successors_[before].push_back(after);
       predecessors_[after].push_back(before);
-      ++waiting_[after];
     }
     for (bb::StepId step : plan.live_steps())
       synthetic_[step] = plan.kind(step) == bb::StepKind::kPrimitive &&
@@ -44,13 +43,12 @@ class Linearizer {
 
   std::vector<bb::StepId> run() {
     const std::vector<bb::StepId> live = plan_.live_steps();
-    for (bb::StepId step : live)
-      if (waiting_[step] == 0) make_ready(step);
-    std::size_t placed = 0;
-    while (!ready_.empty() || !ready_synthetic_.empty()) {
-      place(choose());
-      ++placed;
-    }
+    const std::size_t placed =
+        bb::topological_order(live, plan_.orders().edges(), [this](const Ready& ready) {
+          const bb::StepId step = choose(ready);
+          place(step);
+          return step;
+        }).size();
     if (placed != live.size())
       throw std::logic_error("execution_order: the plan's orders are cyclic");
     return std::move(order_);
@@ -100,67 +98,59 @@ class Linearizer {
     return false;
   }
 
-  bb::StepId choose() const {
+  // `ready` holds ordinary steps (BEGIN and END included) and stand-ins.
+  bb::StepId choose(const Ready& ready) const {
     if (!obligations_.empty())
-      if (const bb::StepId step = ready_below(obligations_.back()); step != bb::kNoStep)
+      if (const bb::StepId step = ready_below(ready, obligations_.back()); step != bb::kNoStep)
         return step;
-    if (!obligations_.empty() || ready_.empty())
-      if (const bb::StepId check = choose_synthetic(); check != bb::kNoStep) return check;
+    const bb::StepId ordinary = first_ordinary(ready);
+    if (!obligations_.empty() || ordinary == bb::kNoStep)
+      if (const bb::StepId check = choose_synthetic(ready); check != bb::kNoStep) return check;
     // The innermost obligation is lost; an outer one may still be met.
     for (auto it = obligations_.rbegin(); it != obligations_.rend(); ++it)
-      if (const bb::StepId step = ready_below(*it); step != bb::kNoStep) return step;
-    return ready_.empty() ? *ready_synthetic_.begin() : *ready_.begin();
+      if (const bb::StepId step = ready_below(ready, *it); step != bb::kNoStep) return step;
+    return ordinary == bb::kNoStep ? *ready.begin() : ordinary;
   }
 
-  bb::StepId ready_below(bb::StepId task) const {
-    for (bb::StepId step : ready_)
-      if (below(step, task)) return step;
+  bb::StepId first_ordinary(const Ready& ready) const {
+    for (bb::StepId step : ready)
+      if (!synthetic_[step]) return step;
+    return bb::kNoStep;
+  }
+
+  bb::StepId ready_below(const Ready& ready, bb::StepId task) const {
+    for (bb::StepId step : ready)
+      if (!synthetic_[step] && below(step, task)) return step;
     return bb::kNoStep;
   }
 
   // A stand-in that obliges nothing is free to place; with an obligation
   // open, one for a task below it keeps that obligation satisfiable.
-  bb::StepId choose_synthetic() const {
-    for (bb::StepId check : ready_synthetic_)
-      if (checked_task_[check] == bb::kNoStep) return check;
-    for (bb::StepId check : ready_synthetic_)
-      if (obligations_.empty() || below(checked_task_[check], obligations_.back())) return check;
+  bb::StepId choose_synthetic(const Ready& ready) const {
+    for (bb::StepId check : ready)
+      if (synthetic_[check] && checked_task_[check] == bb::kNoStep) return check;
+    for (bb::StepId check : ready)
+      if (synthetic_[check] &&
+          (obligations_.empty() || below(checked_task_[check], obligations_.back())))
+        return check;
     return bb::kNoStep;
   }
 
   void place(bb::StepId step) {
     if (synthetic_[step]) {
-      ready_synthetic_.erase(step);
       if (checked_task_[step] != bb::kNoStep) obligations_.push_back(checked_task_[step]);
-    } else {
-      ready_.erase(step);
-      if (plan_.kind(step) == bb::StepKind::kPrimitive) {
-        order_.push_back(step);
-        // Met if the step lies below them; past saving otherwise.
-        obligations_.clear();
-      }
-    }
-    for (bb::StepId after : successors_[step])
-      if (--waiting_[after] == 0) make_ready(after);
-  }
-
-  void make_ready(bb::StepId step) {
-    if (synthetic_[step]) {
-      ready_synthetic_.insert(step);
-    } else {
-      ready_.insert(step);
+    } else if (plan_.kind(step) == bb::StepKind::kPrimitive) {
+      order_.push_back(step);
+      // Met if the step lies below them; past saving otherwise.
+      obligations_.clear();
     }
   }
 
   const bb::Plan& plan_;
-  std::vector<std::vector<bb::StepId>> successors_;  // explicit edges, duplicates kept
-  std::vector<std::vector<bb::StepId>> predecessors_;
-  std::vector<std::size_t> waiting_;  // unplaced predecessors
+  std::vector<std::vector<bb::StepId>> predecessors_;  // explicit edges, duplicates kept
   std::vector<bool> synthetic_;
   std::vector<bb::StepId> checked_task_;  // per stand-in; kNoStep if it obliges nothing
-  std::set<bb::StepId> ready_;            // ordinary steps, BEGIN and END included
-  std::set<bb::StepId> ready_synthetic_;
-  std::vector<bb::StepId> obligations_;  // tasks of placed stand-ins, innermost last
+  std::vector<bb::StepId> obligations_;   // tasks of placed stand-ins, innermost last
   std::vector<bb::StepId> order_;
 };
 

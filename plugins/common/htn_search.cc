@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <deque>
 #include <functional>
+#include <numeric>
 #include <optional>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 #include <utility>
 
+#include "blackboard/topological_order.h"
 #include "plugins/common/grounding.h"
 #include "plugins/common/method_preconditions.h"
 #include "plugins/common/task_costs.h"
@@ -323,31 +326,20 @@ class HtnSearch {
   bool restricted_ = false;
 
   // The orderings of a network of k subtasks made total: consecutive pairs
-  // of a topological order (Kahn's, the lowest index first). Notes in
-  // restricted_ when the order was not total already.
+  // of a topological order (the lowest index first). Notes in restricted_
+  // when the order was not total already.
   std::vector<std::pair<std::uint32_t, std::uint32_t>> chain(
       const std::vector<std::pair<std::uint32_t, std::uint32_t>>& orderings, std::size_t k) {
-    std::vector<std::uint32_t> predecessors(k, 0);
-    for (const auto& [a, b] : orderings) ++predecessors[b];
-    std::vector<bool> placed(k, false);
+    std::vector<std::uint32_t> subtasks(k);
+    std::iota(subtasks.begin(), subtasks.end(), 0u);
+    const std::vector<std::uint32_t> order =
+        bb::topological_order(subtasks, orderings, [this](const std::set<std::uint32_t>& ready) {
+          if (ready.size() > 1) restricted_ = true;
+          return *ready.begin();
+        });
+    if (order.size() != k) return orderings;  // a cycle: leave it to the search
     std::vector<std::pair<std::uint32_t, std::uint32_t>> result;
-    std::uint32_t previous = kNone;
-    for (std::size_t round = 0; round < k; ++round) {
-      std::uint32_t next = kNone;
-      std::size_t ready = 0;
-      for (std::uint32_t t = 0; t < k; ++t)
-        if (!placed[t] && predecessors[t] == 0) {
-          if (next == kNone) next = t;
-          ++ready;
-        }
-      if (next == kNone) return orderings;  // a cycle: leave it to the search
-      if (ready > 1) restricted_ = true;
-      placed[next] = true;
-      for (const auto& [a, b] : orderings)
-        if (a == next) --predecessors[b];
-      if (previous != kNone) result.emplace_back(previous, next);
-      previous = next;
-    }
+    for (std::size_t i = 1; i < k; ++i) result.emplace_back(order[i - 1], order[i]);
     return result;
   }
   RelaxedExploration exploration_;
