@@ -22,7 +22,9 @@ option(IPEM_WERROR "Treat warnings as errors" OFF)
 set(IPEM_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 set(IPEM_BOOST_MINIMUM 1.74)  # also what the installed SDK asks for
-find_package(Boost ${IPEM_BOOST_MINIMUM} REQUIRED)  # Graph and DLL are header-only here
+# Graph and DLL are header-only here; Program_options (the `ipem` command
+# line) is the one compiled library, and only the command links it.
+find_package(Boost ${IPEM_BOOST_MINIMUM} REQUIRED COMPONENTS program_options)
 find_package(TBB REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)

@@ -12,6 +12,7 @@ packages=(
   pkg-config
   libboost-dev      # Boost.DLL (header-only, used with BOOST_DLL_USE_STD_FS)
   libboost-graph-dev
+  libboost-program-options-dev  # the ipem command line
   libtbb-dev        # oneTBB
   libspdlog-dev     # pulls libfmt-dev
   nlohmann-json3-dev  # JSON lines: run traces, the external-process effector

@@ -38,14 +38,8 @@ std::size_t ivar_actions(const bb::Domain& domain) {
 int run_check(const std::vector<std::string>& args, CommandIo io) {
   std::vector<std::string> files;
   ReadingOptions reading;
-  for (const std::string& arg : args) {
-    if (reading.parse(arg)) {
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "'");
-    } else {
-      files.push_back(arg);
-    }
-  }
+  parse_command_line(args, reading_options(reading),
+                     [&files](const std::string& file) { files.push_back(file); });
   if (files.empty() || files.size() > 2)
     throw UsageError("expected DOMAIN and PROBLEM, found " + std::to_string(files.size()) +
                      " file arguments");
@@ -88,23 +82,25 @@ int run_check(const std::vector<std::string>& args, CommandIo io) {
   }
 }
 
+void print_check_options(std::ostream& out) {
+  ReadingOptions unused;
+  print_options(out, reading_options(unused));
+}
+
 }  // namespace
 
 Command check_command() {
   return Command{
-      "check", "Read and type-check a domain and a problem, and summarise them",
+      "check",
+      "Read and type-check a domain and a problem, and summarise them",
       "ipem check DOMAIN [PROBLEM] [--strict]",
       "Reads a PDDL or HDDL domain and (optionally) a problem for it, checks every name,\n"
       "arity and type, and prints a summary: names, requirements and the number of types,\n"
       "constants, objects, predicates, actions, tasks, methods, initial facts, goals,\n"
       "initial tasks and actions with information variables (Ivars). Prints 'ok' and exits\n"
       "0 when the input is valid; otherwise prints 'FILE:LINE:COL: error: MESSAGE' on\n"
-      "stderr and exits 2. The language is described in docs/language.md.\n"
-      "\n"
-      "Options:\n"
-      "  --strict                 refuse a problem whose (:domain NAME) names another\n"
-      "                           domain (read with a warning otherwise)\n"
-      "  --allow-domain-mismatch  the default; accepted for older scripts\n",
+      "stderr and exits 2. The language is described in docs/language.md.\n",
+      &print_check_options,
       &run_check};
 }
 

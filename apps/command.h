@@ -1,7 +1,8 @@
 #pragma once
 // The subcommands of `ipem`. Each command describes itself (name, one-line
-// summary, usage, help) next to its code; main.cc keeps the one table of
-// commands, and `ipem --help` / `ipem CMD --help` are generated from it.
+// summary, usage, description, and its options as it declares them for
+// parsing, apps/arguments.h) next to its code; main.cc keeps the one table
+// of commands, and `ipem --help` / `ipem CMD --help` are generated from it.
 
 #include <ostream>
 #include <stdexcept>
@@ -32,9 +33,12 @@ class UsageError : public std::runtime_error {
 // A subcommand's self-description and entry point; `ipem --help` lists these.
 struct Command {
   std::string_view name;
-  std::string_view summary;  // one line, for the list of commands
-  std::string_view usage;    // e.g. "ipem check DOMAIN [PROBLEM] [options]"
-  std::string_view help;     // what it does and its options, several lines
+  std::string_view summary;      // one line, for the list of commands
+  std::string_view usage;        // e.g. "ipem check DOMAIN [PROBLEM] [options]"
+  std::string_view description;  // what it does, several lines
+  // Prints the options the command parses, from their declaration (null:
+  // it takes none).
+  void (*print_options)(std::ostream& out);
   // Runs with the arguments after the command name (global options and
   // --help already removed); returns the exit code.
   int (*run)(const std::vector<std::string>& args, CommandIo io);

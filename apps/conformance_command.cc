@@ -13,6 +13,7 @@
 #include <variant>
 #include <vector>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "apps/examples_dir.h"
 #include "conformance/conformance.h"
@@ -27,9 +28,13 @@ namespace conf = ipem::conformance;
 struct Arguments {
   conf::Options options;
   std::vector<fs::path> files;
+  std::vector<std::string> domains;
+  std::vector<std::string> problems;
+  bool any_plugins_option = false;
+  bool no_project_domains = false;
 };
 
-int positive(const std::string& text, const std::string& option) {
+int positive(const std::string& text) {
   std::size_t used = 0;
   int value = 0;
   try {
@@ -38,7 +43,7 @@ int positive(const std::string& text, const std::string& option) {
     used = 0;
   }
   if (used != text.size() || value < 1)
-    throw UsageError(option + " wants a positive integer, not '" + text + "'");
+    throw BadValue("wants a positive integer, not '" + text + "'");
   return value;
 }
 
@@ -55,49 +60,77 @@ std::vector<fs::path> plugin_files(const fs::path& dir) {
   return files;
 }
 
+std::string milliseconds(std::chrono::milliseconds time) { return std::to_string(time.count()); }
+
+// Every option of `ipem conformance`, stored into `parsed`.
+po::options_description conformance_options(Arguments& parsed) {
+  conf::Options& options = parsed.options;
+  std::string threads;
+  for (int n : options.threads) threads += (threads.empty() ? "" : ",") + std::to_string(n);
+  po::options_description description("Options");
+  description.add_options()  //
+      ("domain", list("D", parsed.domains),
+       "with --problem: also generate sample plans from this task; repeatable")             //
+      ("problem", list("P", parsed.problems), "the problem of the --domain given with it")  //
+      ("no-project-domains", flag(parsed.no_project_domains), "only from the tasks given")  //
+      ("plugins",
+       path("DIR",
+            [&parsed](const std::string& dir) {
+              parsed.any_plugins_option = true;
+              for (const fs::path& file : plugin_files(dir)) parsed.files.push_back(file);
+            }),
+       "check every plugin file in DIR (or DIR itself, a file)")  //
+      ("threads",
+       text("N,M",
+            [&options](const std::string& value) {
+              options.threads.clear();
+              std::stringstream list(value);
+              for (std::string part; std::getline(list, part, ',');)
+                options.threads.push_back(positive(part));
+              if (options.threads.empty()) throw BadValue("needs a list like 1,2");
+            })
+           ->default_value(threads),
+       "the thread counts detect must agree across")  //
+      ("detect-budget",
+       text("MS",
+            [&options](const std::string& value) {
+              options.detect_budget = std::chrono::milliseconds(positive(value));
+            })
+           ->default_value(milliseconds(conf::kDefaultDetectBudget)),
+       "the detect budget on the large plan (skipped in sanitizer builds unless given)")  //
+      ("run-cycles",
+       text("N",
+            [&options](const std::string& value) {
+              options.run_cycles = static_cast<std::uint64_t>(positive(value));
+            })
+           ->default_value(std::to_string(options.run_cycles)),
+       "cycles per planning run of a strategy")  //
+      ("run-time",
+       text("MS",
+            [&options](const std::string& value) {
+              options.run_time = std::chrono::milliseconds(positive(value));
+            })
+           ->default_value(milliseconds(conf::kDefaultRunTime)),
+       "wall time per planning run (10 times that and not enforced in sanitizer builds unless "
+       "given)");
+  return description;
+}
+
+void print_conformance_options(std::ostream& out) {
+  Arguments unused;
+  print_options(out, conformance_options(unused));
+}
+
 Arguments parse(const std::vector<std::string>& args) {
   Arguments parsed;
-  std::vector<fs::path> domains;
-  std::vector<fs::path> problems;
-  bool any_plugins_option = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw UsageError(arg + " needs a value");
-      return args[++i];
-    };
-    if (arg == "--domain") {
-      domains.emplace_back(value());
-    } else if (arg == "--problem") {
-      problems.emplace_back(value());
-    } else if (arg == "--plugins") {
-      any_plugins_option = true;
-      for (const fs::path& file : plugin_files(value())) parsed.files.push_back(file);
-    } else if (arg == "--threads") {
-      parsed.options.threads.clear();
-      std::stringstream list(value());
-      for (std::string part; std::getline(list, part, ',');)
-        parsed.options.threads.push_back(positive(part, "--threads"));
-      if (parsed.options.threads.empty()) throw UsageError("--threads needs a list like 1,2");
-    } else if (arg == "--detect-budget") {
-      parsed.options.detect_budget = std::chrono::milliseconds(positive(value(), arg));
-    } else if (arg == "--run-cycles") {
-      parsed.options.run_cycles = static_cast<std::uint64_t>(positive(value(), arg));
-    } else if (arg == "--run-time") {
-      parsed.options.run_time = std::chrono::milliseconds(positive(value(), arg));
-    } else if (arg == "--no-project-domains") {
-      parsed.options.project_tasks = false;
-    } else if (!arg.empty() && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "'");
-    } else {
-      parsed.files.emplace_back(arg);
-    }
-  }
-  if (domains.size() != problems.size())
+  parse_command_line(args, conformance_options(parsed),
+                     [&parsed](const std::string& file) { parsed.files.emplace_back(file); });
+  parsed.options.project_tasks = !parsed.no_project_domains;
+  if (parsed.domains.size() != parsed.problems.size())
     throw UsageError("every --domain needs its --problem, and the other way round");
-  for (std::size_t i = 0; i < domains.size(); ++i)
-    parsed.options.tasks.push_back({domains[i], problems[i]});
-  if (parsed.files.empty() && !any_plugins_option) throw UsageError("no PLUGIN_FILE given");
+  for (std::size_t i = 0; i < parsed.domains.size(); ++i)
+    parsed.options.tasks.push_back({parsed.domains[i], parsed.problems[i]});
+  if (parsed.files.empty() && !parsed.any_plugins_option) throw UsageError("no PLUGIN_FILE given");
   return parsed;
 }
 
@@ -139,7 +172,8 @@ int run_conformance(const std::vector<std::string>& args, CommandIo io) {
 
 Command conformance_command() {
   return Command{
-      "conformance", "Run the standard checks on knowledge source and strategy plugins",
+      "conformance",
+      "Run the standard checks on knowledge source and strategy plugins",
       "ipem conformance [--domain D --problem P]... [--plugins DIR]... [--threads N,M]\n"
       "                        [--detect-budget MS] [--run-cycles N] [--run-time MS]\n"
       "                        [--no-project-domains] PLUGIN_FILE...",
@@ -159,17 +193,8 @@ Command conformance_command() {
       "option. Prints one line per check, PASS or FAIL with the reasons, and which\n"
       "flaw classes the sample plans covered (docs/conformance.md).\n\n"
       "Exit status: 0 when every check passes, 1 when one fails, 2 on bad input (a missing\n"
-      "file, a file that is not a plugin, a task that cannot be read).\n\n"
-      "Options:\n"
-      "  --domain D --problem P  also generate sample plans from this task; repeatable\n"
-      "  --no-project-domains    only from the tasks given\n"
-      "  --plugins DIR           check every plugin file in DIR (or DIR itself, a file)\n"
-      "  --threads N,M           the thread counts detect must agree across (default 1,2)\n"
-      "  --detect-budget MS      the detect budget on the large plan (default 1000; skipped\n"
-      "                          in sanitizer builds unless given)\n"
-      "  --run-cycles N          cycles per planning run of a strategy (default 1000)\n"
-      "  --run-time MS           wall time per planning run (default 1000; 10000 and not\n"
-      "                          enforced in sanitizer builds unless given)\n",
+      "file, a file that is not a plugin, a task that cannot be read).\n",
+      &print_conformance_options,
       &run_conformance};
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 
 namespace ipem::apps {
@@ -31,7 +32,7 @@ const std::vector<Command>& command_table() {
       validate_command(),
       Command{"help", "List the commands, or show the help of one", "ipem help [COMMAND]",
               "Without argument, lists the commands; with one, prints its usage and help.\n",
-              &run_help},
+              nullptr, &run_help},
   };
   return table;
 }
@@ -45,6 +46,36 @@ const Command* find_command(std::string_view name) {
 constexpr std::array<std::string_view, 7> kLogLevels{"trace", "debug",    "info", "warn",
                                                      "error", "critical", "off"};
 
+struct GlobalOptions {
+  std::string log_level = "warn";
+  bool help = false;
+  bool version = false;
+};
+
+// The options of `ipem` itself, which may stand anywhere on the line.
+po::options_description global_options(GlobalOptions& global) {
+  std::string levels;
+  for (std::size_t i = 0; i < kLogLevels.size(); ++i)
+    levels += std::string(i == 0                       ? ""
+                          : i + 1 == kLogLevels.size() ? " or "
+                                                       : ", ") +
+              std::string(kLogLevels[i]);
+  po::options_description options("Global options");
+  options.add_options()  //
+      ("log-level",
+       text("LEVEL",
+            [&global, levels](const std::string& level) {
+              if (std::find(kLogLevels.begin(), kLogLevels.end(), level) == kLogLevels.end())
+                throw BadValue("takes " + levels + ", not '" + level + "'");
+              global.log_level = level;
+            })
+           ->default_value(global.log_level),
+       ("log to stderr at LEVEL: " + levels).c_str())                                    //
+      ("help,h", flag(global.help), "show this list, or the help of the COMMAND given")  //
+      ("version", flag(global.version), "print the version");
+  return options;
+}
+
 void print_overview(std::ostream& out) {
   out << "ipem " << IPEM_VERSION << ": integrated planning, execution and monitoring\n\n"
       << "Usage: ipem [--log-level LEVEL] COMMAND [ARGS...]\n\nCommands:\n";
@@ -52,26 +83,31 @@ void print_overview(std::ostream& out) {
   for (const Command& c : command_table()) width = std::max(width, c.name.size());
   for (const Command& c : command_table())
     out << "  " << c.name << std::string(width - c.name.size() + 2, ' ') << c.summary << "\n";
-  out << "\nGlobal options:\n"
-      << "  --log-level LEVEL  log to stderr at LEVEL: trace, debug, info, warn (default),\n"
-      << "                     error, critical or off\n"
-      << "  --help, -h         show this list\n"
-      << "  --version          print the version\n"
-      << "\nRun 'ipem help COMMAND' or 'ipem COMMAND --help' for one command.\n";
+  GlobalOptions unused;
+  out << "\n";
+  print_options(out, global_options(unused));
+  out << "\nRun 'ipem help COMMAND' or 'ipem COMMAND --help' for one command.\n";
 }
 
 void print_command_help(std::ostream& out, const Command& c) {
-  out << "Usage: " << c.usage << "\n\n" << c.summary << ".\n\n" << c.help;
+  out << "Usage: " << c.usage << "\n\n" << c.summary << ".\n\n" << c.description;
+  if (c.print_options != nullptr) {
+    out << "\n";
+    c.print_options(out);
+  }
 }
 
 int run_help(const std::vector<std::string>& args, CommandIo io) {
-  if (args.empty()) {
+  std::vector<std::string> names;
+  parse_command_line(args, po::options_description(),
+                     [&names](const std::string& name) { names.push_back(name); });
+  if (names.empty()) {
     print_overview(io.out);
     return kExitOk;
   }
-  if (args.size() > 1) throw UsageError("expected at most one COMMAND");
-  const Command* c = find_command(args[0]);
-  if (c == nullptr) throw UsageError("unknown command '" + args[0] + "'");
+  if (names.size() > 1) throw UsageError("expected at most one COMMAND");
+  const Command* c = find_command(names[0]);
+  if (c == nullptr) throw UsageError("unknown command '" + names[0] + "'");
   print_command_help(io.out, *c);
   return kExitOk;
 }
@@ -96,50 +132,35 @@ void set_up_logging(const std::string& level) {
 }
 
 int run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  // Global options may stand anywhere; take them out first.
-  std::string log_level = "warn";
-  for (std::size_t i = 0; i < args.size();) {
-    std::optional<std::string> value;
-    std::size_t taken = 1;
-    if (args[i] == "--log-level") {
-      if (i + 1 >= args.size()) return usage_error(std::cerr, "--log-level needs a LEVEL", nullptr);
-      value = args[i + 1];
-      taken = 2;
-    } else if (args[i].rfind("--log-level=", 0) == 0) {
-      value = args[i].substr(12);
-    }
-    if (!value) {
-      ++i;
-      continue;
-    }
-    if (std::find(kLogLevels.begin(), kLogLevels.end(), *value) == kLogLevels.end())
-      return usage_error(std::cerr, "unknown log level '" + *value + "'", nullptr);
-    log_level = *value;
-    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
-               args.begin() + static_cast<std::ptrdiff_t>(i + taken));
+  GlobalOptions global;
+  std::vector<std::string> args;
+  try {
+    args = take_options(std::vector<std::string>(argv + 1, argv + argc), global_options(global));
+  } catch (const UsageError& e) {
+    return usage_error(std::cerr, e.what(), nullptr);
   }
-  set_up_logging(log_level);
+  set_up_logging(global.log_level);
 
   CommandIo io{std::cout, std::cerr};
-  if (args.empty()) return usage_error(std::cerr, "no command given", nullptr);
-  if (args[0] == "--help" || args[0] == "-h") {
-    print_overview(std::cout);
+  const Command* command = nullptr;
+  if (!args.empty()) {
+    command = find_command(args[0]);
+    if (command == nullptr)
+      return usage_error(std::cerr, "unknown command '" + args[0] + "'", nullptr);
+  }
+  if (global.help) {
+    if (command == nullptr)
+      print_overview(std::cout);
+    else
+      print_command_help(std::cout, *command);
     return kExitOk;
   }
-  if (args[0] == "--version") {
+  if (global.version) {
     std::cout << "ipem " << IPEM_VERSION << "\n";
     return kExitOk;
   }
-  const Command* command = find_command(args[0]);
-  if (command == nullptr)
-    return usage_error(std::cerr, "unknown command '" + args[0] + "'", nullptr);
-  std::vector<std::string> rest(args.begin() + 1, args.end());
-  if (std::find_if(rest.begin(), rest.end(),
-                   [](const std::string& a) { return a == "--help" || a == "-h"; }) != rest.end()) {
-    print_command_help(std::cout, *command);
-    return kExitOk;
-  }
+  if (command == nullptr) return usage_error(std::cerr, "no command given", nullptr);
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
   spdlog::get("ipem")->debug("running '{}'", command->name);
   try {
     return command->run(rest, io);

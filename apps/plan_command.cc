@@ -4,7 +4,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,43 +35,35 @@ constexpr int kExitNoPlan = 1;
 struct PlanArguments {
   std::vector<std::string> files;
   std::optional<std::string> output;
+  ReadingOptions reading;
   pddl::ReadOptions read_options;
   PlannerConfig config;
   scheduler::Budget budget;
 };
 
+// Every option of `ipem plan`, stored into `parsed`.
+po::options_description plan_options(PlanArguments& parsed) {
+  po::options_description options("Options");
+  options.add_options()("output,o", path("FILE", parsed.output),
+                        "write the plan to FILE instead of stdout");
+  options.add(planner_options(parsed.config, parsed.budget));
+  options.add(reading_options(parsed.reading));
+  return options;
+}
+
+void print_plan_options(std::ostream& out) {
+  PlanArguments unused;
+  print_options(out, plan_options(unused));
+}
+
 PlanArguments parse_arguments(const std::vector<std::string>& args) {
   PlanArguments parsed;
-  ReadingOptions reading;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    // Both "--opt VALUE" and "--opt=VALUE".
-    std::string name = arg, value;
-    bool has_value = false;
-    if (arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos) {
-      name = arg.substr(0, arg.find('='));
-      value = arg.substr(arg.find('=') + 1);
-      has_value = true;
-    }
-    auto take = [&]() -> std::string {
-      if (has_value) return value;
-      if (i + 1 >= args.size()) throw UsageError(name + " needs a value");
-      return args[++i];
-    };
-    if (name == "-o" || name == "--output") {
-      parsed.output = take();
-    } else if (parse_planner_option(name, take, parsed.config, parsed.budget)) {
-    } else if (!has_value && reading.parse(name)) {
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "'");
-    } else {
-      parsed.files.push_back(arg);
-    }
-  }
+  parse_command_line(args, plan_options(parsed),
+                     [&parsed](const std::string& file) { parsed.files.push_back(file); });
   if (parsed.files.size() != 2)
     throw UsageError("expected DOMAIN and PROBLEM, found " + std::to_string(parsed.files.size()) +
                      " file argument" + (parsed.files.size() == 1 ? "" : "s"));
-  parsed.read_options = reading.options();
+  parsed.read_options = parsed.reading.options();
   return parsed;
 }
 
@@ -202,21 +193,19 @@ int run_plan(const std::vector<std::string>& args, CommandIo io) {
 }  // namespace
 
 Command plan_command() {
-  // Built once: Command keeps a view of it.
-  static const std::string help =
+  return Command{
+      "plan",
+      "Find a plan for a problem and print it in the IPC format",
+      "ipem plan DOMAIN PROBLEM [-o FILE] [--strategy NAME] [options]",
       "Plans with every knowledge source found on the plugin search path (see 'ipem\n"
       "plugins') under the chosen strategy, and prints the plan: for PDDL one\n"
       "'(action arg ...)' per line; for HDDL the IPC 2020 format with the decomposition\n"
       "('==>', the steps, 'root ...', the method lines, '<=='). Every plan is extracted as\n"
       "a ground plan and validated independently before it is accepted. Statistics go to\n"
       "stderr, one 'key: value' per line. Exit 0 with a plan; 1 when there is none or a\n"
-      "budget ran out (the 'status:' line says which); 2 on bad input or a failing plugin.\n"
-      "\n"
-      "Options:\n"
-      "  -o, --output FILE          write the plan to FILE instead of stdout\n" +
-      std::string(kPlannerOptionsHelp) + kReadingOptionsHelp;
-  return Command{"plan", "Find a plan for a problem and print it in the IPC format",
-                 "ipem plan DOMAIN PROBLEM [-o FILE] [--strategy NAME] [options]", help, &run_plan};
+      "budget ran out (the 'status:' line says which); 2 on bad input or a failing plugin.\n",
+      &print_plan_options,
+      &run_plan};
 }
 
 }  // namespace ipem::apps

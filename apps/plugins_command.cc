@@ -11,6 +11,7 @@
 #include <variant>
 #include <vector>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "blackboard/events.h"
 #include "knowledge_sources/loader.h"
@@ -113,21 +114,25 @@ std::string count(std::size_t n, std::string_view singular, std::string_view plu
   return std::to_string(n) + " " + std::string(n == 1 ? singular : plural);
 }
 
+// The options of `ipem plugins`, stored into `dirs`.
+po::options_description plugins_options(std::vector<fs::path>& dirs) {
+  po::options_description options("Options");
+  options.add_options()("plugins",
+                        path("DIR", [&dirs](const std::string& dir) { dirs.emplace_back(dir); }),
+                        "also search DIR (a folder, or one plugin file); repeatable");
+  return options;
+}
+
+void print_plugins_options(std::ostream& out) {
+  std::vector<fs::path> unused;
+  apps::print_options(out, plugins_options(unused));
+}
+
 std::vector<fs::path> parse_arguments(const std::vector<std::string>& args) {
   std::vector<fs::path> dirs;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "--plugins") {
-      if (i + 1 >= args.size()) throw UsageError("--plugins needs a DIR");
-      dirs.emplace_back(args[++i]);
-    } else if (arg.rfind("--plugins=", 0) == 0 && arg.size() > 10) {
-      dirs.emplace_back(arg.substr(10));
-    } else if (!arg.empty() && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "'");
-    } else {
-      throw UsageError("unexpected argument '" + arg + "'");
-    }
-  }
+  parse_command_line(args, plugins_options(dirs), [](const std::string& arg) {
+    throw UsageError("unexpected argument '" + arg + "'");
+  });
   return dirs;
 }
 
@@ -167,16 +172,17 @@ int run_plugins(const std::vector<std::string>& args, CommandIo io) {
 
 Command plugins_command() {
   return Command{
-      "plugins", "List the plugins found and what each provides", "ipem plugins [--plugins DIR]...",
+      "plugins",
+      "List the plugins found and what each provides",
+      "ipem plugins [--plugins DIR]...",
       "Searches, in order, the build's plugin folder (not for an installed ipem),\n"
       "<exe dir>/../lib/ipem/plugins, every folder of IPEM_PLUGIN_PATH (':'-separated)\n"
       "and each --plugins DIR, loads every plugin file there and lists each knowledge\n"
       "source and strategy: version, plugin, file, flaw class, triggering events, fix\n"
       "kinds and options with type, default and help. A file that is refused is reported\n"
       "on stderr as 'FILE: REASON' and makes the exit status 2; the others are still\n"
-      "listed.\n\n"
-      "Options:\n"
-      "  --plugins DIR  also search DIR (a folder, or one plugin file); repeatable\n",
+      "listed.\n",
+      &print_plugins_options,
       &run_plugins};
 }
 

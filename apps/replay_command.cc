@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "apps/run_scenario.h"
 #include "apps/run_trace.h"
@@ -20,10 +21,14 @@ using nlohmann::json;
 // Reads a trace, runs its scenario again with its arguments and the
 // interventions it recorded, and compares event by event.
 int run_replay(const std::vector<std::string>& args, CommandIo io) {
-  if (args.size() != 1) throw UsageError("expected one TRACE file");
-  std::ifstream in(args[0]);
+  std::vector<std::string> files;
+  parse_command_line(args, po::options_description(),
+                     [&files](const std::string& file) { files.push_back(file); });
+  if (files.size() != 1) throw UsageError("expected one TRACE file");
+  const std::string& trace = files[0];
+  std::ifstream in(trace);
   if (!in) {
-    io.err << "ipem replay: cannot read " << args[0] << "\n";
+    io.err << "ipem replay: cannot read " << trace << "\n";
     return kExitBadInput;
   }
   json header;
@@ -35,7 +40,7 @@ int run_replay(const std::vector<std::string>& args, CommandIo io) {
     json value = json::parse(line, nullptr, false);
     if (value.is_discarded() || !value.is_object() || !value.contains("type") ||
         !value["type"].is_string()) {
-      io.err << args[0] << ":" << line_number << ": error: not a trace line (a JSON object "
+      io.err << trace << ":" << line_number << ": error: not a trace line (a JSON object "
              << "with a \"type\")\n";
       return kExitBadInput;
     }
@@ -43,7 +48,7 @@ int run_replay(const std::vector<std::string>& args, CommandIo io) {
     if (line_number == 1) {
       if (type != "run" || !value.contains("scenario") || !value["scenario"].is_string() ||
           !value.contains("arguments") || !value["arguments"].is_array()) {
-        io.err << args[0] << ":1: error: a trace starts with its \"run\" header\n";
+        io.err << trace << ":1: error: a trace starts with its \"run\" header\n";
         return kExitBadInput;
       }
       header = std::move(value);
@@ -54,7 +59,7 @@ int run_replay(const std::vector<std::string>& args, CommandIo io) {
     }
   }
   if (header.is_null()) {
-    io.err << args[0] << ": error: the trace is empty\n";
+    io.err << trace << ": error: the trace is empty\n";
     return kExitBadInput;
   }
   std::vector<std::string> run_args;
@@ -77,7 +82,7 @@ int run_replay(const std::vector<std::string>& args, CommandIo io) {
     for (const json& line : intervention_lines)
       interventions.push_back(intervention_from_json(*read.task, line));
   } catch (const std::invalid_argument& e) {
-    io.err << args[0] << ": error: an intervention line: " << e.what() << "\n";
+    io.err << trace << ": error: an intervention line: " << e.what() << "\n";
     return kExitBadInput;
   }
   std::vector<json> replayed;
@@ -103,13 +108,15 @@ int run_replay(const std::vector<std::string>& args, CommandIo io) {
 }  // namespace
 
 Command replay_command() {
-  static const std::string help =
-      "Runs the scenario of a trace written by 'ipem run --trace' again, with the same\n"
-      "arguments and the changes typed at the interactive prompt, and compares the two\n"
-      "event by event. Exit 0 when they are the same; 1 at the first difference, which\n"
-      "it prints; 2 when the trace cannot be read.\n";
-  return Command{"replay", "Run a trace's scenario again and check the same events happen",
-                 "ipem replay TRACE", help, &run_replay};
+  return Command{"replay",
+                 "Run a trace's scenario again and check the same events happen",
+                 "ipem replay TRACE",
+                 "Runs the scenario of a trace written by 'ipem run --trace' again, with the same\n"
+                 "arguments and the changes typed at the interactive prompt, and compares the two\n"
+                 "event by event. Exit 0 when they are the same; 1 at the first difference, which\n"
+                 "it prints; 2 when the trace cannot be read.\n",
+                 nullptr,
+                 &run_replay};
 }
 
 }  // namespace ipem::apps

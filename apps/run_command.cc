@@ -35,80 +35,119 @@ using nlohmann::json;
 
 constexpr std::uint64_t kDefaultStepLimit = 1'000'000;
 
+// `--world "PROGRAM ARGS"` as words, split as a shell would (Boost's
+// split_unix): a quoted part keeps its spaces; a backslash takes the next
+// quote, space or backslash as it is. Unlike a shell, a quote of either
+// kind ends a quoted part, and empty words are dropped.
+std::vector<std::string> world_words(const std::string& command) {
+  bool quoted = false;  // split_unix does not mind an open quote; a typo would
+  for (std::size_t i = 0; i < command.size(); ++i) {
+    if (command[i] == '\\')
+      ++i;
+    else if (command[i] == '\'' || command[i] == '"')
+      quoted = !quoted;
+  }
+  if (quoted) throw BadValue("has an unclosed quote: " + command);
+  std::vector<std::string> words;
+  try {
+    words = po::split_unix(command);
+  } catch (const std::exception& e) {  // an escape at the end or of another character
+    throw BadValue("cannot be split into words (" + std::string(e.what()) + "): " + command);
+  }
+  if (words.empty()) throw BadValue("needs a command");
+  return words;
+}
+
+// The options of `ipem run` and `ipem demo` of their own that decide what
+// happens: recorded in a trace's header with the planning and reading
+// options, so that `ipem replay` runs the same.
+po::options_description run_options(RunArguments& parsed) {
+  constexpr auto kMaxCount = std::numeric_limits<std::uint64_t>::max();
+  const sim::ProcessEffectorOptions world_defaults;
+  po::options_description options("Options");
+  options.add_options()  //
+      ("effectors", count("N", parsed.effectors, 1, 1'000'000),
+       "effectors (manipulators) in the world; overrides the scenario")  //
+      ("seed", count("N", parsed.seed, 0, kMaxCount),
+       "seed of the world's random streams; overrides the scenario")  //
+      ("policy",
+       text("P",
+            [&parsed](const std::string& value) {
+              const auto policy = scheduler::parse_backtrack_policy(value);
+              if (!policy) throw BadValue("takes 'carry-on' or 'afresh', not '" + value + "'");
+              parsed.policy = *policy;
+            })
+           ->default_value(std::string(scheduler::to_string(parsed.policy))),
+       "after a dead end below a commitment: 'afresh' (a new plan for the same goals) or "
+       "'carry-on' (backtrack to earlier choice points; depth-first strategies)")  //
+      ("repair-cycles", count("N", parsed.repair_cycles, 0, kMaxCount),
+       "cycles a repair after a world change may take before the run starts afresh (default: "
+       "as many as the plan took, at least 100; 0: never)")  //
+      ("cycle-time", number("T", parsed.cycle_time, 0),
+       "simulated time one planning cycle takes (default: the scenario's, else 0)")  //
+      ("horizon", number("T", parsed.horizon, 0),
+       "give up after simulated time T (default: the scenario's, else none)")  //
+      ("world",
+       text("\"PROGRAM ARGS\"",
+            [&parsed](const std::string& value) { parsed.world_command = world_words(value); }),
+       "the world is this program (e.g. bin/ipem-sim-world DOMAIN PROBLEM), over the "
+       "line-JSON effector protocol (docs/effector-protocol.md); split into words as a shell "
+       "would, quotes keeping spaces. The scenario then gives only the domain, problem, "
+       "horizon and cycle time. A world that exits, hangs or babbles ends the run (exit 1)")  //
+      ("world-timeout",
+       number("T", parsed.world_timeout, 1e-3)
+           ->default_value(number_text(world_defaults.response_timeout)),
+       "seconds the world program may stay silent before an answer (its hello included) "
+       "before it counts as hung")                                                 //
+      ("realtime", flag(parsed.realtime), "run the world against the wall clock")  //
+      ("speed", number("X", parsed.speed, 1e-6)->default_value(number_text(parsed.speed)),
+       "with --realtime: simulated time units per second");
+  return options;
+}
+
+// The options that only say what is shown or written: not recorded, so
+// that a replay neither writes over the trace it reads nor asks a person.
+po::options_description output_options(RunArguments& parsed) {
+  po::options_description options("Output options");
+  options.add_options()  //
+      ("trace", path("FILE", parsed.trace),
+       "write every event as JSON lines (ipem replay reads it)")  //
+      ("dot", path("DIR", parsed.dot_dir),
+       "write the plan after every cycle as DIR/cycle-N.dot")  //
+      ("interactive", flag(parsed.interactive),
+       "before every cycle, show the plan and take changes to the world: add (FACT), "
+       "del (FACT), fail, step, continue")  //
+      ("quiet,q", flag(parsed.quiet), "print only the outcome");
+  return options;
+}
+
+// Everything `ipem run` and `ipem demo` take, in the order --help lists it.
+po::options_description all_run_options(RunArguments& parsed) {
+  po::options_description options = run_options(parsed);
+  options.add(output_options(parsed));
+  options.add(planner_options(parsed.config, parsed.budget));
+  options.add(reading_options(parsed.reading));
+  return options;
+}
+
+void print_run_options(std::ostream& out) {
+  RunArguments unused;
+  print_options(out, all_run_options(unused));
+}
+
 }  // namespace
 
 RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scenario_given) {
   RunArguments parsed;
-  ReadingOptions reading;
   std::vector<std::string> files;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    std::string name = arg, value;
-    bool has_value = false;
-    if (arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos) {
-      name = arg.substr(0, arg.find('='));
-      value = arg.substr(arg.find('=') + 1);
-      has_value = true;
-    }
-    std::string taken;
-    auto take = [&]() -> std::string {
-      if (has_value) return taken = value;
-      if (i + 1 >= args.size()) throw UsageError(name + " needs a value");
-      return taken = args[++i];
-    };
-    bool replayable = true;
-    if (parse_planner_option(name, take, parsed.config, parsed.budget)) {
-    } else if (name == "--effectors") {
-      parsed.effectors = parse_count(name, take(), 1, 1'000'000);
-    } else if (name == "--seed") {
-      parsed.seed = parse_count(name, take(), 0, std::numeric_limits<std::uint64_t>::max());
-    } else if (name == "--policy") {
-      const std::string policy = take();
-      const auto parsed_policy = scheduler::parse_backtrack_policy(policy);
-      if (!parsed_policy)
-        throw UsageError("--policy takes 'carry-on' or 'afresh', not '" + policy + "'");
-      parsed.policy = *parsed_policy;
-    } else if (name == "--repair-cycles") {
-      parsed.repair_cycles =
-          parse_count(name, take(), 0, std::numeric_limits<std::uint64_t>::max());
-    } else if (name == "--cycle-time") {
-      parsed.cycle_time = parse_number(name, take(), 0);
-    } else if (name == "--horizon") {
-      parsed.horizon = parse_number(name, take(), 0);
-    } else if (name == "--trace") {
-      parsed.trace = take();
-      replayable = false;
-    } else if (name == "--dot") {
-      parsed.dot_dir = take();
-      replayable = false;
-    } else if (name == "--world-timeout") {
-      parsed.world_timeout = parse_number(name, take(), 1e-3);
-    } else if (name == "--world") {
-      std::istringstream words(take());
-      parsed.world_command.clear();
-      for (std::string word; words >> word;) parsed.world_command.push_back(word);
-      if (parsed.world_command.empty()) throw UsageError("--world needs a command");
-    } else if (name == "--realtime" && !has_value) {
-      parsed.realtime = true;
-    } else if (name == "--speed") {
-      parsed.speed = parse_number(name, take(), 1e-6);
-    } else if (name == "--interactive" && !has_value) {
-      parsed.interactive = true;
-      replayable = false;
-    } else if (!has_value && reading.parse(name)) {
-    } else if ((name == "--quiet" || name == "-q") && !has_value) {
-      parsed.quiet = true;
-      replayable = false;
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "'");
-    } else {
-      files.push_back(arg);
-      continue;
-    }
-    if (replayable) {
-      parsed.replayable.push_back(name);
-      if (!taken.empty()) parsed.replayable.push_back(taken);
-    }
+  const std::vector<po::option> given = parse_command_line(
+      args, all_run_options(parsed), [&files](const std::string& file) { files.push_back(file); });
+  RunArguments unused;
+  const po::options_description output = output_options(unused);
+  for (const po::option& option : given) {
+    if (output.find_nothrow(option.string_key, false) != nullptr) continue;
+    parsed.replayable.push_back("--" + option.string_key);
+    parsed.replayable.insert(parsed.replayable.end(), option.value.begin(), option.value.end());
   }
   if (scenario_given) {
     if (!files.empty()) throw UsageError("'ipem demo' takes no file, found '" + files[0] + "'");
@@ -117,7 +156,7 @@ RunArguments parse_run_arguments(const std::vector<std::string>& args, bool scen
   } else {
     parsed.scenario = files[0];
   }
-  parsed.read_options = reading.options();
+  parsed.read_options = parsed.reading.options();
   if (parsed.interactive && !parsed.world_command.empty())
     throw UsageError("--interactive changes the simulated world; it cannot be used with --world");
   if (parsed.world_timeout && parsed.world_command.empty())
@@ -400,58 +439,36 @@ int run_demo(const std::vector<std::string>& args, CommandIo io) {
   return run_scenario(parsed, scenario, io, nullptr, nullptr);
 }
 
-constexpr const char* kRunOptionsHelp =
-    "  --effectors N              effectors (manipulators) in the world; overrides the scenario\n"
-    "  --seed N                   seed of the world's random streams; overrides the scenario\n"
-    "  --policy P                 after a dead end below a commitment: 'afresh' (default, a\n"
-    "                             new plan for the same goals) or 'carry-on' (backtrack to\n"
-    "                             earlier choice points; depth-first strategies)\n"
-    "  --repair-cycles N          cycles a repair after a world change may take before the\n"
-    "                             run starts afresh (default: as many as the plan took, at\n"
-    "                             least 100; 0: never)\n"
-    "  --cycle-time T             simulated time one planning cycle takes (scenario, else 0)\n"
-    "  --horizon T                give up after simulated time T (scenario, else none)\n"
-    "  --trace FILE               write every event as JSON lines (ipem replay reads it)\n"
-    "  --dot DIR                  write the plan after every cycle as DIR/cycle-N.dot\n"
-    "  --world \"PROGRAM ARGS\"     the world is this program (e.g. bin/ipem-sim-world DOMAIN\n"
-    "                             PROBLEM), over the line-JSON effector protocol\n"
-    "                             (docs/effector-protocol.md); the scenario then gives only\n"
-    "                             the domain, problem, horizon and cycle time. A world that\n"
-    "                             exits, hangs or babbles ends the run (exit 1)\n"
-    "  --world-timeout T          seconds the world program may stay silent before an\n"
-    "                             answer (its hello included) before it counts as hung (10)\n"
-    "  --realtime                 run the world against the wall clock\n"
-    "  --speed X                  with --realtime: simulated time units per second (1)\n"
-    "  --interactive              before every cycle, show the plan and take changes to\n"
-    "                             the world: add (FACT), del (FACT), fail, step, continue\n"
-    "  -q, --quiet                print only the outcome\n"
-    "Without --time-limit or --step-limit a run stops after 1000000 cycles.\n";
-
 }  // namespace
 
 Command run_command() {
-  static const std::string help =
+  static const std::string description =
       "Reads a scenario (docs/scenarios.md: a domain, a problem and how the world\n"
       "behaves), then plans, executes and monitors in the simulator until the goals\n"
       "hold in the world. Prints one line per event: the decisions the search kept, the\n"
       "commitments (executions, excisions the world caused), the actions started and\n"
       "what the world did, with the simulated time and the cycle. Exit 0 when the goals\n"
       "hold; 1 when they cannot be reached or a limit ran out (the 'outcome:' line says\n"
-      "why); 2 on bad input or a failing plugin.\n"
-      "\n"
-      "Options:\n" +
-      std::string(kRunOptionsHelp) + std::string(kPlannerOptionsHelp) + kReadingOptionsHelp;
-  return Command{"run", "Plan, execute and monitor a scenario in the simulator",
-                 "ipem run SCENARIO [options]", help, &run_run};
+      "why); 2 on bad input or a failing plugin. Without --time-limit or --step-limit a\n"
+      "run stops after " +
+      std::to_string(kDefaultStepLimit) + " cycles.\n";
+  return Command{"run",
+                 "Plan, execute and monitor a scenario in the simulator",
+                 "ipem run SCENARIO [options]",
+                 description,
+                 &print_run_options,
+                 &run_run};
 }
 
 Command demo_command() {
-  static const std::string help =
-      "Runs the paper's Figure 1 scenario (examples/scenarios/figure1.scenario): the\n"
-      "baby moves blocks before and during execution, a move bumps into a block, and\n"
-      "the plan is repaired until the goals hold. Takes the options of 'ipem run'.\n";
-  return Command{"demo", "Run the paper's Figure 1 scenario (see 'ipem run')",
-                 "ipem demo [options]", help, &run_demo};
+  return Command{"demo",
+                 "Run the paper's Figure 1 scenario (see 'ipem run')",
+                 "ipem demo [options]",
+                 "Runs the paper's Figure 1 scenario (examples/scenarios/figure1.scenario): the\n"
+                 "baby moves blocks before and during execution, a move bumps into a block, and\n"
+                 "the plan is repaired until the goals hold. Takes the options of 'ipem run'.\n",
+                 &print_run_options,
+                 &run_demo};
 }
 
 }  // namespace ipem::apps

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/arguments.h"
 #include "apps/command.h"
 #include "apps/planner.h"
 #include "apps/run_trace.h"
@@ -43,6 +44,7 @@ struct RunArguments {
   std::vector<std::string> world_command;
   std::optional<double> world_timeout;  // --world-timeout, seconds
   // How the scenario's domain and problem are read (--strict).
+  ReadingOptions reading;
   pddl::ReadOptions read_options;
   // What the trace header records: every argument that decides the run.
   std::vector<std::string> replayable;

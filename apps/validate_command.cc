@@ -25,27 +25,40 @@ void print_diagnostic(std::ostream& err, const pddl::Diagnostic& d, std::string_
   err << d.where() << ": " << severity << ": " << d.message << "\n";
 }
 
-int run_validate(const std::vector<std::string>& args, CommandIo io) {
+struct ValidateArguments {
   std::vector<std::string> files;
   ReadingOptions reading;
   solution::PlanReadOptions plan_options;
   bool verbose = false;
-  for (const std::string& arg : args) {
-    if (reading.parse(arg)) {
-    } else if (arg == "--case-sensitive") {
-      plan_options.case_sensitive_names = true;
-    } else if (arg == "--verbose" || arg == "-v") {
-      verbose = true;
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      throw UsageError("unknown option '" + arg + "'");
-    } else {
-      files.push_back(arg);
-    }
-  }
+};
+
+// Every option of `ipem validate`, stored into `parsed`.
+po::options_description validate_options(ValidateArguments& parsed) {
+  po::options_description options("Options");
+  options.add_options()  //
+      ("case-sensitive", flag(parsed.plan_options.case_sensitive_names),
+       "refuse a plan whose names are not spelled as declared")  //
+      ("verbose,v", flag(parsed.verbose), "print every step's state change before the verdict");
+  options.add(reading_options(parsed.reading));
+  return options;
+}
+
+void print_validate_options(std::ostream& out) {
+  ValidateArguments unused;
+  print_options(out, validate_options(unused));
+}
+
+int run_validate(const std::vector<std::string>& args, CommandIo io) {
+  ValidateArguments parsed;
+  parse_command_line(args, validate_options(parsed),
+                     [&parsed](const std::string& file) { parsed.files.push_back(file); });
+  const std::vector<std::string>& files = parsed.files;
   if (files.size() != 3)
     throw UsageError("expected DOMAIN, PROBLEM and PLAN, found " + std::to_string(files.size()) +
                      " file argument" + (files.size() == 1 ? "" : "s"));
-  pddl::ReadOptions options = reading.options();
+  pddl::ReadOptions options = parsed.reading.options();
+  solution::PlanReadOptions& plan_options = parsed.plan_options;
+  const bool verbose = parsed.verbose;
 
   auto logger = spdlog::get("ipem");
   std::vector<pddl::Diagnostic> warnings;
@@ -77,7 +90,8 @@ int run_validate(const std::vector<std::string>& args, CommandIo io) {
 
 Command validate_command() {
   return Command{
-      "validate", "Check that a plan solves a problem, independently of the planner",
+      "validate",
+      "Check that a plan solves a problem, independently of the planner",
       "ipem validate DOMAIN PROBLEM PLAN [--strict] [--case-sensitive] [--verbose]",
       "Reads a domain, a problem and a plan, and checks the plan with ground states only\n"
       "(closed world: apply deletes, then adds). A PDDL problem takes one '(action arg ...)'\n"
@@ -90,14 +104,8 @@ Command validate_command() {
       "Warnings on stderr name what the IPC 2020 HTN verifier would reject although the\n"
       "plan is valid: a name not spelled as declared (the verifier compares names as\n"
       "written), and a root or method line that lists its tasks in an order the\n"
-      "network's orderings do not allow (the verifier matches them in that order).\n"
-      "\n"
-      "Options:\n"
-      "  --strict                 refuse a problem whose (:domain NAME) names another\n"
-      "                           domain (read with a warning otherwise)\n"
-      "  --allow-domain-mismatch  the default; accepted for older scripts\n"
-      "  --case-sensitive         refuse a plan whose names are not spelled as declared\n"
-      "  --verbose, -v            print every step's state change before the verdict\n",
+      "network's orderings do not allow (the verifier matches them in that order).\n",
+      &print_validate_options,
       &run_validate};
 }
 

@@ -1,4 +1,4 @@
-ipem_add_test(cli_tests SOURCES cli_test.cc LIBS)
+ipem_add_test(cli_tests SOURCES cli_test.cc options_cli_test.cc LIBS)
 add_dependencies(cli_tests ipem)  # the tests run the built `ipem`
 
 # `ipem plan` end to end: the real binary with the build's plugins, and the

@@ -156,7 +156,10 @@ TEST(Cli, WrongUsageExitsWith2AndShowsUsage) {
 
   r = ipem({"--log-level", "loud", "check"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("ipem: unknown log level 'loud'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ipem: --log-level takes trace, debug, info, warn, error, critical or off, "
+                       "not 'loud'"),
+            std::string::npos)
+      << r.err;
 }
 
 // True when `help` has a line "  NAME   SUMMARY..." (the padding depends on

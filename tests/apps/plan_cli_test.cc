@@ -235,6 +235,16 @@ TEST(PlanCli, TheStrategyOptionChoosesTheSearch) {
   EXPECT_EQ(statistic(capped.err, "status"), "no solution (no plan of at most 2 steps exists)");
 }
 
+// An option given twice takes its last value (scripts append overrides to
+// their defaults, bench/run_planning_bench.sh does), in either spelling.
+TEST(PlanCli, ALaterOptionOverridesAnEarlierOne) {
+  const Problem& sussman = solvable_problems()[0];
+  const Result r = ipem(
+      plan_args(sussman, "annealing", {"--strategy=ipem", "--time-limit", "0", "--time-limit=60"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(statistic(r.err, "strategy"), "ipem") << r.err;
+}
+
 TEST(PlanCli, DinnerNeedsSensingAndSaysSo) {
   // Sandy's meal is an Ivar: only executing `ask` binds it, so planning
   // alone exhausts its search; the note says why instead of leaving "no
@@ -356,7 +366,7 @@ TEST(PlanCli, HelpListsAndDescribesPlan) {
         "Usage: ipem plan DOMAIN PROBLEM [-o FILE] [--strategy NAME] [options]\n"))
         << r.out;
     for (const std::string& option : std::vector<std::string>{
-             "-o, --output FILE", "--strategy NAME", "--strategy-option K=V",
+             "-o [ --output ] FILE", "--strategy NAME", "--strategy-option K=V",
              "--ks-option SOURCE.K=V", "--knowledge-sources A,B", "--threads N",
              "--time-limit SECONDS", "--step-limit N", "--memory-limit MIB",
              "--on-plugin-failure P", "--plugins DIR", "--strict", "--allow-domain-mismatch"})

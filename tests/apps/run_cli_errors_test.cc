@@ -86,7 +86,7 @@ TEST(RunCliErrors, ScenarioWithAMistakeInItsTextIsReportedAtItsPlace) {
 TEST(RunCliErrors, UnknownOptionIsAUsageError) {
   expect_usage_error(ipem({"run", scenario("dinner.scenario"), "--frobnicate"}), "run",
                      "unknown option '--frobnicate'");
-  expect_usage_error(ipem({"demo", "--realtime=yes"}), "demo", "unknown option '--realtime=yes'");
+  expect_usage_error(ipem({"demo", "--realtime=yes"}), "demo", "--realtime takes no value");
 }
 
 TEST(RunCliErrors, BadOptionValuesNameTheOption) {
@@ -266,6 +266,20 @@ TEST(RunCliErrors, AWorldProgramThatCannotStartIsNamed) {
       ipem({"run", scenario("figure1.scenario"), "--world", "/nonexistent/ipem-world"});
   expect_refused(r);
   EXPECT_TRUE(contains(r.err, "ipem run: cannot start '/nonexistent/ipem-world'")) << r.err;
+}
+
+// A world command that cannot be split into words is a usage error naming
+// --world: an unclosed quote (which Boost's split_unix would let pass), an
+// escape at the end, or nothing but quotes.
+TEST(RunCliErrors, AWorldCommandThatCannotBeSplitIsAUsageError) {
+  expect_usage_error(
+      ipem({"run", scenario("figure1.scenario"), "--world", "python3 'my world.py --seed 3"}),
+      "run", "--world has an unclosed quote: python3 'my world.py --seed 3");
+  expect_usage_error(ipem({"demo", "--world", "world \"a b"}), "demo",
+                     "--world has an unclosed quote: world \"a b");
+  expect_usage_error(ipem({"demo", "--world", "world a\\"}), "demo",
+                     "--world cannot be split into words (cannot end with escape): world a\\");
+  expect_usage_error(ipem({"demo", "--world", "'' \"\""}), "demo", "--world needs a command");
 }
 
 // The reference external world runs Figure 1 to the goals.

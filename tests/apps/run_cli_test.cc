@@ -271,5 +271,33 @@ TEST(RunCli, HelpPrintsTheUsage) {
   EXPECT_TRUE(r.out.starts_with("Usage: ipem replay TRACE\n")) << r.out;
 }
 
+// --world is split into words as a shell would split it: a quoted path
+// with a space in it stays one argument of the world program. The trace
+// records the command as given, and the replay splits it the same way.
+TEST(RunCli, AWorldCommandIsSplitWithShellQuoting) {
+  const fs::path dir = temp_path("my world");
+  fs::create_directories(dir);
+  const fs::path figure1 = fs::path(IPEM_SOURCE_DIR) / "examples" / "domains" / "figure1";
+  fs::copy_file(figure1 / "domain.pddl", dir / "domain.pddl");
+  fs::copy_file(figure1 / "problem.pddl", dir / "problem.pddl");
+  const std::string world = std::string(IPEM_SIM_WORLD) + " '" + (dir / "domain.pddl").string() +
+                            "' \"" + (dir / "problem.pddl").string() + "\"";
+  const std::string trace = temp_path("quoted-world.jsonl");
+  const Result r =
+      ipem({"run", scenario("figure1.scenario"), "-q", "--world", world, "--trace", trace});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(outcome_line(r.err),
+            "goals achieved (the goals hold in the world and the plan is done)")
+      << r.err;
+  const std::vector<json> lines = read_trace(trace);
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.front()["arguments"], json::array({"--world", world})) << lines.front().dump();
+  const Result replay = ipem({"replay", trace});
+  EXPECT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+  EXPECT_TRUE(contains(replay.out, "replay: the same")) << replay.out;
+  fs::remove_all(dir);
+  fs::remove(trace);
+}
+
 }  // namespace
 }  // namespace ipem::run_cli_test
