@@ -1,6 +1,7 @@
 #pragma once
 // The one header a plugin includes: the knowledge source, strategy and
-// option interfaces, the blackboard they work on, and the versioned entry
+// option interfaces, the paper's flaw classes by name (flaw_classes.h), the
+// blackboard they work on, and the versioned entry
 // point through which the host finds a plugin (after LLVM's pass plugins).
 //
 // A plugin is a shared library exporting, with C linkage,
@@ -23,6 +24,7 @@
 #include "blackboard/plan_changes.h"
 #include "blackboard/plan_types.h"
 #include "blackboard/schema.h"
+#include "knowledge_sources/flaw_classes.h"
 #include "knowledge_sources/knowledge_source.h"
 #include "knowledge_sources/options.h"
 #include "knowledge_sources/strategy.h"

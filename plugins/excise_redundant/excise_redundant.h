@@ -8,7 +8,7 @@
 //     not one of Plan::network_steps(). An HTN step is mandatory: the
 //     decomposition put it there whether or not a range uses it;
 //   - not synthetic: its schema name does not start with `__` (the
-//     method-precondition steps of common/method_preconditions.h, which
+//     method-precondition steps of blackboard/method_preconditions.h, which
 //     have no effects and exist to consume, never to produce).
 // Executing steps are left alone on purpose: they have started in the world,
 // excising one cannot take that back, and until they time out they still

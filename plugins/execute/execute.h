@@ -16,7 +16,7 @@
 //       must be linearize's option of that name, or a step could start
 //       inside a conflict linearize has yet to resolve: the shipped
 //       strategies set both, and `ipem` sets one from the other,
-//       common::kConflictReadingSettings): A clobbers no range, and no step
+//       common::kConflictReadingAgreement): A clobbers no range, and no step
 //       threatens a range A produces or consumes;
 //   (e) no live executing step B possibly before A (in practice all of them:
 //       execution ordered every parallel step after B) expects an effect that

@@ -22,7 +22,7 @@
 // factor, and the first plan found has at most the current bound of steps.
 //
 // Conflicts are the paper's: necessary codesignation, linearize's default
-// and execute's, so the two read them alike (common::kConflictReadingSettings)
+// and execute's, so the two read them alike (common::kConflictReadingAgreement)
 // and the strategy needs to set neither. The option `serendipity` turns on
 // extend-range's serendipitous case; each such extension can be declined.
 
