@@ -137,22 +137,51 @@ bool Codesignation::can_merge(VarId root_a, VarId root_b) const {
   // leaves the domain of every class separated from it. Most classes have no
   // separation at all, which keeps this off the common path.
   if (!has_separations(root_a) && !has_separations(root_b)) return true;
-  std::vector<VarId> excluded = separated_roots(root_a);
-  {
+  if (constant == kNoConstant) {
+    // Each separated class takes one object at most out of the merged
+    // domain, so a domain larger than the separations keeps one.
+    const auto wa = sets_.words(a.objects);
+    const auto wb = sets_.words(b.objects);
+    std::size_t common = 0;
+    for (std::size_t w = 0; w < wa.size(); ++w) common += std::popcount(wa[w] & wb[w]);
+    if (common > separation_count(root_a) + separation_count(root_b)) return true;
+    std::vector<VarId> excluded = separated_roots(root_a);
     const std::vector<VarId> more = separated_roots(root_b);
     excluded.insert(excluded.end(), more.begin(), more.end());
     std::sort(excluded.begin(), excluded.end());
     excluded.erase(std::unique(excluded.begin(), excluded.end()), excluded.end());
-  }
-  if (constant == kNoConstant)
     return has_object_outside(a.objects, b.objects, excluded, kNoConstant);
-  for (VarId other : excluded) {
-    const ClassData& data = nodes_[other].data;
-    if (data.constant != kNoConstant) continue;  // a different constant: fine
-    if (!has_object_outside(data.objects, data.objects, separated_roots(other), constant))
-      return false;
+  }
+  // The constant leaves the domain of every class separated from either
+  // side (a class met twice is checked twice, with the same answer).
+  for (const VarId root : {root_a, root_b}) {
+    VarId member = root;
+    do {
+      for (VarId partner : separated_[member])
+        if (!keeps_an_object_without(find(partner), constant)) return false;
+      member = nodes_[member].next_member;
+    } while (member != root);
   }
   return true;
+}
+
+bool Codesignation::keeps_an_object_without(VarId other, ObjectId constant) const {
+  const ClassData& data = nodes_[other].data;
+  if (data.constant != kNoConstant) return true;  // a different constant: fine
+  const std::size_t left =
+      sets_.size(data.objects) - (sets_.contains(data.objects, constant) ? 1 : 0);
+  if (left > separation_count(other)) return true;
+  return has_object_outside(data.objects, data.objects, separated_roots(other), constant);
+}
+
+std::size_t Codesignation::separation_count(VarId root) const {
+  std::size_t count = 0;
+  VarId member = root;
+  do {
+    count += separated_[member].size();
+    member = nodes_[member].next_member;
+  } while (member != root);
+  return count;
 }
 
 bool Codesignation::has_separations(VarId root) const {

@@ -208,6 +208,15 @@ class Codesignation {
                           ObjectId also_excluded) const;
   // Sorted roots of the classes separated from the class rooted at `root`.
   std::vector<VarId> separated_roots(VarId root) const;
+  // The separations of the members of the class rooted at `root`, counted
+  // with repeats: at least the number of separated classes, so at least the
+  // number of objects they can take out of the class's domain (a class
+  // holds one constant at most). A cheap bound that settles most checks
+  // before separated_roots is built.
+  std::size_t separation_count(VarId root) const;
+  // Whether the class rooted at `other`, separated from a class about to
+  // take `constant`, still denotes an object once `constant` leaves it.
+  bool keeps_an_object_without(VarId other, ObjectId constant) const;
   // Links the two roots; returns the record that undoes it.
   TrailRecord unite(VarId root_a, VarId root_b);
   void link_separated(VarId a, VarId b);

@@ -9,10 +9,12 @@
 #include <sys/types.h>
 
 #include <cctype>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "process_effector_test_support.h"
 #include "sim/process_effector.h"
@@ -108,6 +110,12 @@ TEST_F(ProcessEffectorBabbleTest, AHelperTheWorldForkedEndsWithIt) {
   world.advance_until(1.0);
   ASSERT_TRUE(world.failure());
   EXPECT_TRUE(contains(*world.failure(), "no answer to the advance until 1")) << *world.failure();
+  // SIGKILL is delivered asynchronously: the helper, which is not our child
+  // and cannot be waited for, may still be listed for a moment on a loaded
+  // machine. It must be gone soon, not at once.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (live_processes_in_group(group) > 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(live_processes_in_group(group), 0);
 }
 
