@@ -43,15 +43,14 @@ std::string join(const std::vector<std::string>& items) {
 }
 
 std::string names_of(const ks::Registry& registry, bool strategies) {
-  std::string out;
+  std::vector<std::string> names;
   if (strategies) {
-    for (const ks::StrategyEntry& entry : registry.strategies())
-      out += (out.empty() ? "" : ", ") + entry.info.name;
+    for (const ks::StrategyEntry& entry : registry.strategies()) names.push_back(entry.info.name);
   } else {
     for (const ks::KnowledgeSourceEntry& entry : registry.knowledge_sources())
-      out += (out.empty() ? "" : ", ") + entry.info.name;
+      names.push_back(entry.info.name);
   }
-  return out.empty() ? "none" : out;
+  return names.empty() ? "none" : join(names);
 }
 
 // The sources to run: those named, or every one found (for planning, all
