@@ -152,16 +152,19 @@ bool Codesignation::can_merge(VarId root_a, VarId root_b) const {
     excluded.erase(std::unique(excluded.begin(), excluded.end()), excluded.end());
     return has_object_outside(a.objects, b.objects, excluded, kNoConstant);
   }
-  // The constant leaves the domain of every class separated from either
-  // side (a class met twice is checked twice, with the same answer).
-  for (const VarId root : {root_a, root_b}) {
-    VarId member = root;
-    do {
-      for (VarId partner : separated_[member])
-        if (!keeps_an_object_without(find(partner), constant)) return false;
-      member = nodes_[member].next_member;
-    } while (member != root);
-  }
+  // The constant leaves the domain of every class separated from the
+  // unbound side (a class met twice is checked twice, with the same
+  // answer). A class separated from the bound side could not take the
+  // constant before and still denotes something (every separation and merge
+  // that reached it checked so), so it needs no look: planning binds many
+  // variables to the same few objects, whose classes gather many partners.
+  const VarId open = a.constant == kNoConstant ? root_a : root_b;
+  VarId member = open;
+  do {
+    for (VarId partner : separated_[member])
+      if (!keeps_an_object_without(find(partner), constant)) return false;
+    member = nodes_[member].next_member;
+  } while (member != open);
   return true;
 }
 
@@ -262,6 +265,40 @@ bool Codesignation::joined_classes(std::size_t from, std::size_t to) const {
   for (std::size_t i = from; i < to; ++i)
     if (trail_[i].change == Change::kUnion) return true;
   return false;
+}
+
+bool Codesignation::append_joined_members(std::size_t from, std::size_t to,
+                                          std::vector<VarId>& out) const {
+  for (std::size_t i = from; i < trail_.size(); ++i)
+    if (trail_[i].change == Change::kWithdraw) return false;
+  to = std::min(to, trail_.size());
+  std::vector<VarId> members;
+  for (std::size_t i = from; i < to; ++i) {
+    const TrailRecord& record = trail_[i];
+    if (record.change != Change::kUnion) continue;
+    members.clear();
+    append_class_members(find(record.child), members);
+    // A root put under another is never a root again without an undo, so
+    // its data is still what it was just before this union, and the nodes
+    // below it are exactly its class then.
+    const bool bound_side_stays = record.parent_data.constant != kNoConstant &&
+                                  nodes_[record.child].data.constant == kNoConstant;
+    if (!bound_side_stays) {
+      out.insert(out.end(), members.begin(), members.end());
+      continue;
+    }
+    for (VarId member : members) {
+      VarId up = member;
+      while (up != record.child && nodes_[up].parent != up) up = nodes_[up].parent;
+      if (up == record.child) out.push_back(member);
+    }
+  }
+  return true;
+}
+
+void Codesignation::append_own_separated_roots(VarId v, std::vector<VarId>& out) const {
+  if (!valid(v)) return;
+  for (VarId partner : separated_[v]) out.push_back(find(partner));
 }
 
 std::vector<ObjectId> Codesignation::domain(VarId v) const {

@@ -153,6 +153,22 @@ class Codesignation {
   // Whether the mutations in trail positions [from, to) joined two classes
   // (a codesignation of nodes that already codesignated joins nothing).
   bool joined_classes(std::size_t from, std::size_t to) const;
+  // The nodes whose answers the unions in trail positions [from, to) may
+  // have changed, as the classes are now, appended to `out` (repeats
+  // possible). A union that puts an unbound class under a class already
+  // bound to a constant changes only the unbound side: the bound side keeps
+  // its root, its constant and its objects, and against any node outside
+  // the unbound side it answers as before (a class separated from it
+  // already could not take its constant), so only the unbound side's
+  // members are appended; any other union appends the whole class. Planning
+  // binds many variables to the same few objects, so this keeps a binding
+  // from reaching every step that names that object. False, appending
+  // nothing, when a withdraw since `from` rebuilt the classes, so that the
+  // trail no longer tells the sides apart.
+  bool append_joined_members(std::size_t from, std::size_t to, std::vector<VarId>& out) const;
+  // The roots of the classes linked by a non-codesignation to v itself (not
+  // to the other members of its class), appended to `out`.
+  void append_own_separated_roots(VarId v, std::vector<VarId>& out) const;
 
  private:
   using SetId = ObjectSetTable::SetId;

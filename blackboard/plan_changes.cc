@@ -76,20 +76,32 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
   changes.touched_steps_ = IdSet(steps);
   if (mark == events_.size()) return changes;
 
-  // The nodes whose classes an event may have regrouped, and those whose
-  // other answers (domains, separations, Ivars) it may have changed.
+  // The nodes whose classes an event may have regrouped (whole classes, as
+  // they are now, or single nodes: the side of a union that changed), and
+  // those whose other answers (domains, separations, Ivars) it may have
+  // changed.
   std::vector<VarId> regroup;
+  std::vector<VarId> joined;
   std::vector<VarId> rebind;
   std::vector<ConstraintOwner> withdrawn;
+  const auto trail_end = [&](std::size_t event) {
+    return event + 1 < events_.size() ? undo_[event + 1].binding_mark : bindings_.mark();
+  };
   for (std::size_t i = mark; i < events_.size(); ++i) {
     const Event& event = events_[i];
     changes.kinds_ |= event_mask(event.kind);
     switch (event.kind) {
-      case EventKind::kStepAdded:
+      case EventKind::kStepAdded: {
         changes.changed_steps_.insert(event.step);
-        regroup.insert(regroup.end(), steps_[event.step].args.begin(),
-                       steps_[event.step].args.end());
+        // Its arguments are new nodes; the bindings it posted changed the
+        // classes they joined as append_joined_members says.
+        const std::vector<VarId>& args = steps_[event.step].args;
+        if (bindings_.append_joined_members(undo_[i].binding_mark, trail_end(i), joined))
+          joined.insert(joined.end(), args.begin(), args.end());
+        else
+          regroup.insert(regroup.end(), args.begin(), args.end());
         break;
+      }
       case EventKind::kStepRemoved:
       case EventKind::kStepStateChanged:
         changes.changed_steps_.insert(event.step);
@@ -106,9 +118,9 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
       case EventKind::kBindingAdded: {
         // add_range posts its codesignations even between nodes that
         // already codesignate; those join nothing.
-        const std::size_t end =
-            i + 1 < events_.size() ? undo_[i + 1].binding_mark : bindings_.mark();
-        if (bindings_.joined_classes(undo_[i].binding_mark, end)) {
+        const std::size_t end = trail_end(i);
+        if (!bindings_.append_joined_members(undo_[i].binding_mark, end, joined) &&
+            bindings_.joined_classes(undo_[i].binding_mark, end)) {
           regroup.push_back(event.lhs);
           regroup.push_back(event.rhs);
         }
@@ -157,27 +169,46 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
   // Whole classes as they are now: a node that joined or left a class since
   // the mark is in the class of one of the nodes named (plan_changes.h).
   IdSet roots(nodes);
-  std::vector<VarId> members;
+  std::vector<VarId> changed;  // every node counted so far, for its partners
   const auto add_class = [&](VarId node, IdSet* regrouped) {
     const VarId root = bindings_.find(node);
-    if (roots.contains(root)) return false;
+    if (roots.contains(root)) return;
     roots.insert(root);
-    members.clear();
-    bindings_.append_class_members(root, members);
-    for (VarId member : members) {
-      changes.rebound_nodes_.insert(member);
-      if (regrouped != nullptr) regrouped->insert(member);
+    const std::size_t first = changed.size();
+    bindings_.append_class_members(root, changed);
+    for (std::size_t m = first; m < changed.size(); ++m) {
+      changes.rebound_nodes_.insert(changed[m]);
+      if (regrouped != nullptr) regrouped->insert(changed[m]);
     }
-    return true;
   };
-  std::vector<VarId> reached;  // roots of the classes changed
   for (VarId node : regroup)
-    if (node < nodes && add_class(node, &changes.regrouped_nodes_))
-      reached.push_back(bindings_.find(node));
+    if (node < nodes) add_class(node, &changes.regrouped_nodes_);
+  for (VarId node : joined)
+    if (node < nodes) {
+      changes.rebound_nodes_.insert(node);
+      changes.regrouped_nodes_.insert(node);
+      changed.push_back(node);
+    }
   for (VarId node : rebind)
-    if (node < nodes && add_class(node, nullptr)) reached.push_back(bindings_.find(node));
-  for (VarId root : reached)
-    for (VarId separated : bindings_.separated_classes(root)) add_class(separated, nullptr);
+    if (node < nodes) add_class(node, nullptr);
+  // A class separated from a changed node may have lost an object of its
+  // domain; and whether an unbound class may take a constant depends on
+  // whether each class separated from it keeps another object, so the
+  // unbound classes separated from those are reached too. A class bound to
+  // a constant has that object alone, and its answers read its partners
+  // only to see that they keep an object other than its constant, which a
+  // partner always does: the reach stops there.
+  std::vector<VarId> partners;
+  std::size_t from = 0;
+  for (int hop = 0; hop < 2; ++hop) {
+    const std::size_t to = changed.size();
+    partners.clear();
+    for (std::size_t i = from; i < to; ++i)
+      bindings_.append_own_separated_roots(changed[i], partners);
+    for (VarId root : partners)
+      if (!bindings_.value(root)) add_class(root, nullptr);
+    from = to;
+  }
   const auto steps_of = [&](const IdSet& of, IdSet& out) {
     for (VarId node : of.ids()) {
       if (node < bindings_.object_count()) continue;

@@ -80,20 +80,25 @@ class PlanChanges {
   bool order_changed(StepId a, StepId b) const;
   bool predecessors_changed(StepId step) const;
   // Codesignation nodes whose class may hold other nodes now
-  // (necessarily_codesignate, value, find may answer otherwise): every
-  // member of the classes, as they are now, of the nodes of each
-  // codesignation that joined two classes, of each withdrawn constraint and
-  // of each step added (its arguments, bound as it was added). And the steps
-  // with such an argument (a step's literals are its arguments and the
-  // objects' own nodes).
+  // (necessarily_codesignate, value, find may answer otherwise): the members
+  // of the classes, as they are now, that each codesignation joining two
+  // classes changed (Codesignation::append_joined_members: both sides, or
+  // only the unbound side of a union under a class already bound to a
+  // constant), every member of the classes of each withdrawn constraint,
+  // and each step added's arguments (with what their bindings joined). A
+  // pair of nodes whose answer changed has at least one node here, so a
+  // source asks about both sides of what it compares. And the steps with
+  // such an argument (a step's literals are its arguments and the objects'
+  // own nodes).
   const IdSet& regrouped_nodes() const { return regrouped_nodes_; }
   const IdSet& regrouped_steps() const { return regrouped_steps_; }
   // Nodes for which any codesignation answer may differ (possibly_codesignate,
-  // domain, can_denote, is_ivar, separated): the regrouped ones, the
-  // classes of separations posted or withdrawn and of Ivars settled, and the
-  // classes separated from any of these (a class that gains a constant takes
-  // that object from the domains of the classes separated from it). And
-  // their steps.
+  // domain, can_denote, is_ivar, separated), in the same sense: the
+  // regrouped ones, the classes of separations posted or withdrawn and of
+  // Ivars settled, and the classes not bound to a constant that are
+  // separated from any of these (a class that gains a constant takes that
+  // object from the domains of the classes separated from it; a bound class
+  // keeps its one object). And their steps.
   const IdSet& rebound_nodes() const { return rebound_nodes_; }
   const IdSet& rebound_steps() const { return rebound_steps_; }
   // CWD slots added and removed, ascending.

@@ -1,9 +1,11 @@
 // Plan::changes_since (blackboard/plan_changes.h): what a stretch of events
-// changed, net, through the order closure and whole codesignation classes.
+// changed, net, through the order closure and the codesignation classes.
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
+#include <random>
 #include <vector>
 
 #include "blackboard/plan.h"
@@ -91,16 +93,58 @@ TEST_F(PlanChangesTest, AnExcisionUnordersWhatWasOrderedThroughTheStep) {
   EXPECT_EQ(ids(changes.changed_steps()), std::vector<std::uint32_t>{s3});
 }
 
-TEST_F(PlanChangesTest, ABindingReachesItsWholeClass) {
+TEST_F(PlanChangesTest, ABindingOfUnboundClassesReachesTheWholeClass) {
   const StepId s2 = pick(), s3 = pick(), s4 = pick();
-  ASSERT_TRUE(plan_.codesignate(arg(s3, 0), kA));  // s3's block is a
-  std::size_t mark = plan_.mark();
-  ASSERT_TRUE(plan_.codesignate(arg(s2, 0), kA));
-  PlanChanges changes = plan_.changes_since(mark);
+  const std::size_t mark = plan_.mark();
+  ASSERT_TRUE(plan_.codesignate(arg(s2, 0), arg(s3, 0)));
+  const PlanChanges changes = plan_.changes_since(mark);
+  EXPECT_TRUE(changes.regrouped_nodes().contains(arg(s2, 0)));
   EXPECT_TRUE(changes.regrouped_nodes().contains(arg(s3, 0)));
-  EXPECT_TRUE(changes.regrouped_nodes().contains(kA));
   EXPECT_EQ(ids(changes.regrouped_steps()), (std::vector<std::uint32_t>{s2, s3}));
   EXPECT_FALSE(changes.rebound_steps().contains(s4));
+}
+
+TEST_F(PlanChangesTest, ABindingToABoundClassReachesOnlyTheSideItBinds) {
+  const StepId s2 = pick(), s3 = pick(), s4 = pick(), s5 = pick();
+  ASSERT_TRUE(plan_.codesignate(arg(s3, 0), kA));  // s3's block is a
+  ASSERT_TRUE(plan_.separate(arg(s3, 0), arg(s5, 0)));
+  std::size_t mark = plan_.mark();
+  // s2's block joins a's class, which keeps its root and its constant: s3
+  // (and s5, separated from a already) answer as before against any node
+  // outside s2's side.
+  ASSERT_TRUE(plan_.codesignate(arg(s2, 0), kA));
+  PlanChanges changes = plan_.changes_since(mark);
+  EXPECT_TRUE(changes.regrouped_nodes().contains(arg(s2, 0)));
+  EXPECT_FALSE(changes.regrouped_nodes().contains(arg(s3, 0)));
+  EXPECT_FALSE(changes.regrouped_nodes().contains(kA));
+  EXPECT_EQ(ids(changes.regrouped_steps()), (std::vector<std::uint32_t>{s2}));
+  EXPECT_EQ(ids(changes.rebound_steps()), (std::vector<std::uint32_t>{s2}));
+  // The pair that changed has a node on the list.
+  EXPECT_TRUE(plan_.bindings().necessarily_codesignate(arg(s2, 0), arg(s3, 0)));
+
+  // An unbound class bigger than the bound one takes the root: its whole
+  // class is reached (find answers otherwise for a's side too).
+  const StepId s6 = pick(), s7 = pick();
+  ASSERT_TRUE(plan_.codesignate(arg(s4, 0), arg(s5, 1)));
+  ASSERT_TRUE(plan_.codesignate(arg(s4, 0), arg(s7, 0)));
+  ASSERT_TRUE(plan_.codesignate(arg(s6, 0), kB));
+  mark = plan_.mark();
+  ASSERT_TRUE(plan_.codesignate(arg(s4, 0), kB));
+  changes = plan_.changes_since(mark);
+  EXPECT_TRUE(changes.regrouped_nodes().contains(arg(s6, 0)));
+  EXPECT_TRUE(changes.regrouped_nodes().contains(kB));
+  EXPECT_TRUE(changes.regrouped_nodes().contains(arg(s5, 1)));
+  EXPECT_EQ(ids(changes.regrouped_steps()), (std::vector<std::uint32_t>{s4, s5, s6, s7}));
+  // s5's block, separated from s5's location, may no longer be b.
+  EXPECT_TRUE(changes.rebound_nodes().contains(arg(s5, 0)));
+}
+
+TEST_F(PlanChangesTest, ABindingThatJoinsNothingReachesNothing) {
+  const StepId s2 = pick(), s3 = pick(), s4 = pick();
+  ASSERT_TRUE(plan_.codesignate(arg(s3, 0), kA));
+  ASSERT_TRUE(plan_.codesignate(arg(s2, 0), kA));
+  PlanChanges changes;
+  std::size_t mark = 0;
 
   // Codesignating nodes that already codesignate joins nothing.
   mark = plan_.mark();
@@ -186,6 +230,87 @@ TEST_F(PlanChangesTest, AnExpansionChangesTheCompoundAndItsChildren) {
   const PlanChanges changes = plan_.changes_since(mark);
   EXPECT_EQ(ids(changes.changed_steps()), std::vector<std::uint32_t>{compound});
   EXPECT_TRUE(changes.unordered_steps().contains(compound));
+}
+
+// What the codesignation answers, node by node and pair by pair.
+struct BindingAnswers {
+  std::vector<std::optional<ObjectId>> values;
+  std::vector<std::vector<ObjectId>> domains;
+  std::vector<std::vector<bool>> necessarily, possibly;
+
+  explicit BindingAnswers(const Codesignation& bindings) {
+    const std::size_t n = bindings.node_count();
+    necessarily.assign(n, std::vector<bool>(n));
+    possibly.assign(n, std::vector<bool>(n));
+    for (VarId u = 0; u < n; ++u) {
+      values.push_back(bindings.value(u));
+      domains.push_back(bindings.domain(u));
+      for (VarId v = 0; v < n; ++v) {
+        necessarily[u][v] = bindings.necessarily_codesignate(u, v);
+        possibly[u][v] = bindings.possibly_codesignate(u, v);
+      }
+    }
+  }
+};
+
+// Every answer that changed has a node on the lists (plan_changes.h): a
+// node's own answers on its list, a pair's on one of its two nodes; for
+// random steps, bindings to objects and to each other, separations and
+// withdrawals.
+TEST_F(PlanChangesTest, EveryChangedAnswerHasANodeOnTheLists) {
+  std::mt19937 random(7);
+  const auto below = [&](std::size_t n) {
+    return static_cast<std::size_t>(std::uniform_int_distribution<std::size_t>(0, n - 1)(random));
+  };
+  std::size_t checked = 0;
+  for (int round = 0; round < 40; ++round) {
+    Plan plan(task_);
+    for (int op = 0; op < 30; ++op) {
+      const BindingAnswers before(plan.bindings());
+      const std::size_t nodes = plan.bindings().node_count();
+      const std::size_t mark = plan.mark();
+      const auto node = [&] { return static_cast<VarId>(below(nodes)); };
+      const auto owner = [&] { return static_cast<ConstraintOwner>(below(3)); };
+      switch (below(op < 4 ? 1 : 6)) {
+        case 0: {
+          std::vector<VarId> bind(2, kFreshVariable);
+          for (VarId& to : bind)
+            if (below(3) == 0) to = node();
+          plan.add_primitive_step(below(2) == 0 ? kPick : kPut, bind);
+          break;
+        }
+        case 1:
+        case 2:
+          plan.codesignate(node(), node(), owner());
+          break;
+        case 3:
+        case 4:
+          plan.separate(node(), node(), owner());
+          break;
+        default:
+          plan.withdraw(1 + owner());
+          break;
+      }
+      const BindingAnswers after(plan.bindings());
+      const PlanChanges changes = plan.changes_since(mark);
+      const IdSet& regrouped = changes.regrouped_nodes();
+      const IdSet& rebound = changes.rebound_nodes();
+      for (VarId u = 0; u < nodes; ++u) {
+        EXPECT_TRUE(after.values[u] == before.values[u] || regrouped.contains(u)) << "value " << u;
+        EXPECT_TRUE(after.domains[u] == before.domains[u] || rebound.contains(u)) << "domain " << u;
+        for (VarId v = 0; v < nodes; ++v) {
+          EXPECT_TRUE(after.necessarily[u][v] == before.necessarily[u][v] ||
+                      regrouped.contains(u) || regrouped.contains(v))
+              << "necessarily " << u << " " << v << " round " << round << " op " << op;
+          EXPECT_TRUE(after.possibly[u][v] == before.possibly[u][v] || rebound.contains(u) ||
+                      rebound.contains(v))
+              << "possibly " << u << " " << v << " round " << round << " op " << op;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000u);
 }
 
 TEST_F(PlanChangesTest, NothingSinceNow) {
