@@ -27,7 +27,7 @@
 # Must match kPluginApiVersion in knowledge_sources/plugin_api.h (checked by a
 # static_assert in every plugin). The only place CMake holds the number; the
 # installed SDK reads it from this same file.
-set(IPEM_PLUGIN_API_VERSION 6)
+set(IPEM_PLUGIN_API_VERSION 7)
 set(IPEM_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/lib/ipem/plugins")
 # Not ${CMAKE_INSTALL_LIBDIR}: the loader looks in <exe dir>/../lib/ipem/plugins
 # whatever the platform's library folder is called.

@@ -34,7 +34,7 @@ namespace ipem::knowledge_sources {
 // Goes up whenever PluginInfo, Registrar or an interface a plugin implements
 // or calls changes. `api_version` stays PluginInfo's first field so that a
 // host can read it from a plugin of any version.
-inline constexpr std::uint32_t kPluginApiVersion = 6;
+inline constexpr std::uint32_t kPluginApiVersion = 7;
 
 // The host's side of registration. Names must be unique per kind across all
 // loaded plugins; the host refuses the whole plugin otherwise.

@@ -89,6 +89,16 @@ struct SearchSettings {
   // (e.g. "linearize.codesignation=possible"); the user's own settings
   // given to the host override them.
   std::vector<std::string> knowledge_source_settings;
+  // Best-first only: evaluate a child when it is taken from the open list,
+  // not when it is made (deferred evaluation, as Fast Downward's lazy
+  // search). Children wait at their parent's value, the first fix of
+  // order_fixes first; one whose own value then turns out worse than the
+  // best open plan goes back to the open list with it. A partial plan has
+  // dozens of children (every producer a precondition may have), and a
+  // strategy whose first fix is usually right then pays for the one it
+  // refines instead of all of them. Commitments are always evaluated at
+  // once.
+  bool deferred_evaluation = false;
 };
 
 // Why the search goes on from a new root plan (Strategy::new_root).

@@ -425,7 +425,8 @@ RunStatus Scheduler::best_first_cycle() {
   if (open_.empty())
     return finish(RunStatus::kNoSolution, "the search space is exhausted: the problem has no plan");
   const std::uint32_t node = open_.top().node;
-  const double value = open_.top().value;
+  double value = open_.top().value;
+  const bool evaluated = open_.top().evaluated;
   open_.pop();
   try {
     if (!switch_to(node)) return status_;
@@ -434,9 +435,27 @@ RunStatus Scheduler::best_first_cycle() {
     failure_ = PluginFailure{source.plugin(), source.info().name, "apply", "", e.what()};
     return finish(RunStatus::kStopped, failure_->message());
   }
-  ++statistics_.plans_expanded;
   const std::unique_ptr<Agenda> agenda = detect();
   if (!agenda) return status_;
+  if (!evaluated && !agenda->empty()) {
+    // A deferred child: its own value now; refined only if no open plan is
+    // better (OpenOrder's "after": it would come after the best one).
+    std::string what;
+    const auto own_value = call_strategy(
+        [&] { return strategy_.strategy->evaluate(*plan_, agenda->entries()); }, what);
+    if (!own_value) return strategy_failed("evaluate", what);
+    if (std::isnan(*own_value) || std::isinf(*own_value)) {
+      ++statistics_.pruned;
+      return status_;
+    }
+    value = *own_value;
+    const OpenEntry own{value, node, true};
+    if (!open_.empty() && OpenOrder{}(own, open_.top())) {
+      open_.push(own);
+      return status_;
+    }
+  }
+  ++statistics_.plans_expanded;
   remember_current_flaws(*agenda);
   if (agenda->empty()) {
     std::string reason;
@@ -462,6 +481,12 @@ RunStatus Scheduler::best_first_cycle() {
                   sources_[source].info().flaw_class,
                   sources_[source].describe(*plan_, task->flaw()), fixes->size());
   bool any = false;
+  // Deferred children are made last fix first, so that the newest, which
+  // the open list takes first among equal values, is the strategy's first.
+  const bool deferred =
+      settings_.deferred_evaluation &&
+      std::all_of(fixes->begin(), fixes->end(), [](const Fix& fix) { return fix.backtrackable; });
+  if (deferred) std::reverse(fixes->begin(), fixes->end());
   for (const Fix& fix : *fixes) {
     const std::size_t mark = plan_->mark();
     if (!apply(source, task->flaw(), fix)) {
@@ -473,6 +498,11 @@ RunStatus Scheduler::best_first_cycle() {
     const auto child = static_cast<std::uint32_t>(nodes_.size());
     nodes_.push_back(
         Node{node, nodes_[node].depth + 1, source, task->flaw(), fix, plan_->mark(), description});
+    if (deferred) {
+      open_.push(OpenEntry{value, child, false});
+      plan_->undo_to(mark);
+      continue;
+    }
     current_ = child;
     const std::unique_ptr<Agenda> child_agenda = detect();
     if (!child_agenda) return status_;

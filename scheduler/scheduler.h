@@ -246,6 +246,9 @@ class Scheduler {
   struct OpenEntry {
     double value = 0;
     std::uint32_t node = 0;
+    // False for a child waiting at its parent's value
+    // (SearchSettings::deferred_evaluation).
+    bool evaluated = true;
   };
   struct OpenOrder {  // priority_queue is a max-heap: "a after b"
     bool operator()(const OpenEntry& a, const OpenEntry& b) const {

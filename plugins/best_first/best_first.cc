@@ -70,6 +70,7 @@ class BestFirst final : public ks::Strategy {
         reuse_(options.get_bool("reuse")),
         postpone_possible_conflicts_(options.get_bool("postpone-possible-conflicts")),
         serendipity_(options.get_bool("serendipity")),
+        deferred_(options.get_string("evaluation") == "deferred"),
         hold_below_any_compound_(options.get_string("hold-open-conditions") == "below-compound"),
         earliest_expansion_(options.get_string("expansion-order") == "earliest"),
         use_guide_(options.get_string("guide") == "state-space"),
@@ -89,7 +90,7 @@ class BestFirst final : public ks::Strategy {
                                      "execute.codesignation=possible",
                                      "retract-range.codesignation=possible"};
     if (serendipity_) sources.push_back("extend-range.serendipitous=true");
-    return {ks::SearchRegime::kBestFirst, 0, 0, std::move(sources)};
+    return {ks::SearchRegime::kBestFirst, 0, 0, std::move(sources), deferred_};
   }
 
   bool ready(const bb::Plan& plan, const ks::AgendaEntry& task) const override {
@@ -311,6 +312,7 @@ class BestFirst final : public ks::Strategy {
   bool reuse_;
   bool postpone_possible_conflicts_;
   bool serendipity_;
+  bool deferred_;
   bool hold_below_any_compound_;
   bool earliest_expansion_;
   bool use_guide_;
@@ -364,6 +366,10 @@ ks::StrategyInfo best_first_info() {
                        "search may decline each extension (extend-range's keep fix). Off by "
                        "default: measured before keep existed, repairs with it on wandered more "
                        "often than they gained (docs/performance.md, Repair latency)."),
+       ks::enum_option("evaluation", {"eager", "deferred"}, "deferred",
+                       "eager: rate every child plan as it is made; deferred: when it is taken "
+                       "from the open list, children waiting at their parent's value with the "
+                       "first fix first (SearchSettings::deferred_evaluation)."),
        ks::enum_option("hold-open-conditions", {"below-compound", "below-producer"},
                        "below-compound",
                        "HTN: hold an open condition while any unexpanded compound step may come "

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -246,6 +247,68 @@ TEST(Scheduler, BestFirstSolvesWithAndWithoutItsGuide) {
     ASSERT_EQ((guide == "none" ? unguided : guided).status, RunStatus::kSolved);
   }
   EXPECT_LT(guided.statistics.plans_expanded, unguided.statistics.plans_expanded);
+}
+
+// Least cost flaw repair on the default evaluation, rating each child when
+// it is made or, deferred, when it is taken from the open list; counts the
+// plans it rates.
+class CountingEvaluations final : public ks::Strategy {
+ public:
+  explicit CountingEvaluations(bool deferred) : deferred_(deferred) {}
+  ks::SearchSettings search_settings() const override {
+    ks::SearchSettings settings;
+    settings.deferred_evaluation = deferred_;
+    return settings;
+  }
+  bool prefer(const bb::Plan&, const ks::AgendaEntry& a, const ks::AgendaEntry& b) const override {
+    if (a.fixes().size() != b.fixes().size()) return a.fixes().size() < b.fixes().size();
+    return a.flaw() < b.flaw();
+  }
+  double evaluate(const bb::Plan& plan,
+                  std::span<const ks::AgendaEntry* const> agenda) const override {
+    ++evaluations;
+    return ks::Strategy::evaluate(plan, agenda);
+  }
+  mutable std::uint64_t evaluations = 0;
+
+ private:
+  bool deferred_;
+};
+
+// Deferred evaluation changes which plans are rated, never what is
+// accepted: both solve and validate, and deferred rates only the plans it
+// takes from the open list, far fewer than it makes.
+TEST(Scheduler, DeferredEvaluationRatesOnlyThePlansItTakes) {
+  for (const std::string problem : {"blocks/sussman.pddl", "blocks/figure1.pddl"}) {
+    SCOPED_TRACE(problem);
+    std::uint64_t rated[2] = {0, 0};
+    for (const bool deferred : {false, true}) {
+      PlannerRun run = PlannerRun::example_run("blocks/domain.pddl", problem);
+      const auto strategy = std::make_shared<CountingEvaluations>(deferred);
+      run.start("counting", {}, 2, {}, ks::OnPluginFailure::kStop, strategy);
+      const Outcome out = run.finish(generous());
+      ASSERT_EQ(out.status, RunStatus::kSolved) << out.message;
+      EXPECT_FALSE(out.plan_text.empty());
+      rated[deferred] = strategy->evaluations;
+      if (deferred) {
+        // Every plan rated was taken: expanded, or put back behind a better one.
+        EXPECT_LE(strategy->evaluations, out.statistics.plans_expanded * 2);
+        EXPECT_LT(strategy->evaluations, out.statistics.plans_created);
+      } else {
+        EXPECT_EQ(strategy->evaluations, out.statistics.plans_created);
+      }
+    }
+    EXPECT_LT(rated[1], rated[0]);
+  }
+  // The default strategy's option: both settings solve every example.
+  for (const std::string evaluation : {"eager", "deferred"})
+    for (const Example& e : examples()) {
+      SCOPED_TRACE(evaluation + " " + e.problem);
+      PlannerRun run = PlannerRun::example_run(e.domain, e.problem);
+      run.start("best-first", {"evaluation=" + evaluation});
+      const Outcome out = run.finish(generous());
+      ASSERT_EQ(out.status, RunStatus::kSolved) << out.message;
+    }
 }
 
 // A guide search stopped by its own limit leaves the strategy without a
