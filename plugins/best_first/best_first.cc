@@ -1,5 +1,6 @@
 #include "plugins/best_first/best_first.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -135,6 +136,28 @@ class BestFirst final : public ks::Strategy {
     if (a.flaw_class() != b.flaw_class()) return a.flaw_class() < b.flaw_class();
     // The newest first: flaws anchored at later steps, then later keys.
     return b.flaw() < a.flaw();
+  }
+
+  // By cost, and with deferred evaluation the fix that makes the guide's
+  // link first: the search rates children in this order and refines the
+  // first that is no worse than the best open plan, so naming the one the
+  // guide would take saves rating its siblings.
+  void order_fixes(const bb::Plan& plan, const ks::AgendaEntry& task,
+                   std::vector<ks::Fix>& fixes) const override {
+    ks::Strategy::order_fixes(plan, task, fixes);
+    if (!deferred_ || !use_guide_ ||
+        task.flaw_class() != knowledge_sources::kUnsupportedPrecondition)
+      return;
+    const PlanGuide* guide = guides_.guide(plan);
+    if (guide == nullptr) return;
+    const std::optional<PlanGuide::Support> support =
+        guide->support_of(plan, common::precondition_consumer(task.flaw()), task.flaw().key[1]);
+    if (!support) return;
+    std::stable_partition(fixes.begin(), fixes.end(), [&](const ks::Fix& fix) {
+      if (support->producer != bb::kNoStep)
+        return common::precondition_fix_producer(fix) == support->producer;
+      return common::precondition_fix_action(fix) == support->action;
+    });
   }
 
   double evaluate(const bb::Plan& plan,

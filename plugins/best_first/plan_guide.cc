@@ -67,6 +67,30 @@ bool PlanGuide::old_range_agrees(const bb::Plan& plan, bb::RangeId id) const {
   return position(range.producer) == achiever(index, range.precondition);
 }
 
+std::optional<PlanGuide::Support> PlanGuide::support_of(const bb::Plan& plan, bb::StepId consumer,
+                                                        std::uint32_t index) const {
+  if (hierarchical_ || !match(plan).follows) return std::nullopt;
+  const std::int64_t position = consumer == bb::kEndStep
+                                    ? static_cast<std::int64_t>(sequence_.size() + 1)
+                                    : position_of(consumer);
+  if (position < 1) return std::nullopt;
+  const auto at = static_cast<std::uint32_t>(position);
+  if (index >= achiever_begin_[at + 1] - achiever_begin_[at]) return std::nullopt;
+  const std::uint32_t achieved_by = achiever(at, index);
+  Support support;
+  if (achieved_by == 0) {
+    support.producer = bb::kBeginStep;
+    return support;
+  }
+  for (bb::StepId s = 2; s < plan.step_count(); ++s)
+    if (plan.alive(s) && position_of(s) == static_cast<std::int64_t>(achieved_by)) {
+      support.producer = s;
+      return support;
+    }
+  support.action = sequence_[achieved_by - 1].action;
+  return support;
+}
+
 void PlanGuide::compute_needed() {
   // The steps END needs: the closure of its achievers.
   const std::size_t n = sequence_.size();

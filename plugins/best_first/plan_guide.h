@@ -104,6 +104,18 @@ class PlanGuide {
     std::size_t to_undo = 0;
   };
   Match match(const blackboard::Plan& plan) const;
+  // What the guide links precondition `index` of plan step `consumer` (END
+  // for a goal) to, for a plan that follows it: the plan step standing for
+  // the guide step that achieves it (BEGIN for what held from the start),
+  // or, when no plan step stands for that one yet, kNoStep and its action.
+  // nullopt when the plan does not follow, the consumer stands for no guide
+  // step, or the guide is a decomposition. Matches the plan again.
+  struct Support {
+    blackboard::StepId producer = blackboard::kNoStep;
+    blackboard::ActionId action = 0;
+  };
+  std::optional<Support> support_of(const blackboard::Plan& plan, blackboard::StepId consumer,
+                                    std::uint32_t index) const;
   // After match(plan): the guide step (1-based) plan step `step` stands
   // for, or -1.
   std::int64_t position_of(blackboard::StepId step) const {

@@ -3,6 +3,8 @@
 // sources: whose flaw a key names, and which flaws are not ripe yet. The
 // classes' names are the SDK's (knowledge_sources/flaw_classes.h).
 
+#include <optional>
+
 #include "blackboard/plan.h"
 #include "knowledge_sources/flaw_classes.h"
 #include "knowledge_sources/knowledge_source.h"
@@ -18,6 +20,24 @@ inline blackboard::StepId precondition_consumer(const knowledge_sources::Flaw& f
 // range}.
 inline blackboard::StepId conflict_clobberer(const knowledge_sources::Flaw& flaw) {
   return flaw.key[0];
+}
+
+// reduce's fixes (plugins/reduce/reduce.h): prior and parallel link the
+// precondition to an existing step (data {producer, effect}; BEGIN's effect
+// is a CWD slot), new to a step it adds (data {action, effect}).
+inline constexpr std::uint32_t kReducePrior = 0;
+inline constexpr std::uint32_t kReduceParallel = 1;
+inline constexpr std::uint32_t kReduceNew = 2;
+// The producer a reduce fix links to, or kNoStep for a new step.
+inline blackboard::StepId precondition_fix_producer(const knowledge_sources::Fix& fix) {
+  return fix.kind == kReducePrior || fix.kind == kReduceParallel ? fix.data[0]
+                                                                 : blackboard::kNoStep;
+}
+// The action of the step a reduce `new` fix adds.
+inline std::optional<blackboard::ActionId> precondition_fix_action(
+    const knowledge_sources::Fix& fix) {
+  if (fix.kind != kReduceNew) return std::nullopt;
+  return fix.data[0];
 }
 
 // An unsupported precondition (reduce's flaw) that a live compound step

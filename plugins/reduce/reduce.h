@@ -52,12 +52,15 @@
 // PlanningTask, lazily and thread-safely); `new-in-htn` (bool, false).
 
 #include "knowledge_sources/plugin_api.h"
+#include "plugins/common/builtin_flaws.h"
 
 namespace ipem::plugins::reduce {
 
-inline constexpr std::uint32_t kPrior = 0;  // Fix::kind values, as in the info
-inline constexpr std::uint32_t kParallel = 1;
-inline constexpr std::uint32_t kNew = 2;
+// Fix::kind values, as in the info; strategies read them from
+// plugins/common/builtin_flaws.h.
+inline constexpr std::uint32_t kPrior = common::kReducePrior;
+inline constexpr std::uint32_t kParallel = common::kReduceParallel;
+inline constexpr std::uint32_t kNew = common::kReduceNew;
 
 knowledge_sources::KnowledgeSourceInfo reduce_info();
 knowledge_sources::KnowledgeSourceFactory reduce_factory();

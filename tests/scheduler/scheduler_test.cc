@@ -64,6 +64,17 @@ constexpr std::string_view kFiveBlocksProblem = R"(
   (:goal (and (on a b) (on b c) (on c d))))
 )";
 
+// One tower of ten to be rebuilt on three other places: each precondition
+// has several producers to choose from.
+constexpr std::string_view kTenBlocksProblem = R"(
+(define (problem ten) (:domain blocks)
+  (:objects b1 b2 b3 b4 b5 b6 b7 b8 b9 b10 - block t1 t2 t3 t4 - location)
+  (:init (on b8 t1) (on b2 b8) (on b9 b2) (on b5 b9) (on b10 b5) (on b4 b10) (on b7 b4)
+         (on b1 b7) (on b3 b1) (on b6 b3) (clear b6) (clear t2) (clear t3) (clear t4))
+  (:goal (and (on b7 t1) (on b3 t3) (on b10 t2) (on b9 b10) (on b2 b9) (on b5 b2) (on b8 b5)
+              (on b4 b8) (on b6 b4) (on b1 b6))))
+)";
+
 struct Outcome {
   RunStatus status = RunStatus::kRunning;
   Statistics statistics;
@@ -309,6 +320,23 @@ TEST(Scheduler, DeferredEvaluationRatesOnlyThePlansItTakes) {
       const Outcome out = run.finish(generous());
       ASSERT_EQ(out.status, RunStatus::kSolved) << out.message;
     }
+}
+
+// With deferred evaluation the default strategy names the fix that makes
+// the guide's link first, so the plans it takes are the ones it refines:
+// hardly a cycle goes to a child put back behind a better plan.
+TEST(Scheduler, DeferredBestFirstTakesTheGuidesFixFirst) {
+  const std::string domain = [] {
+    std::ifstream in(example("blocks/domain.pddl"));
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  PlannerRun run(pddl::read_strings(domain, kTenBlocksProblem));
+  run.start("best-first");
+  const Outcome out = run.finish(generous());
+  ASSERT_EQ(out.status, RunStatus::kSolved) << out.message;
+  EXPECT_LE(out.statistics.cycles,
+            out.statistics.plans_expanded + out.statistics.plans_expanded / 10);
+  EXPECT_GT(out.statistics.plans_created, 2 * out.statistics.cycles);
 }
 
 // A guide search stopped by its own limit leaves the strategy without a
