@@ -12,6 +12,18 @@ bool necessarily_codesignate_all(const bb::Codesignation& bindings, std::span<co
   return true;
 }
 
+BoundArguments::BoundArguments(const bb::Codesignation& bindings, std::span<const bb::VarId> args)
+    : BoundArguments() {
+  for (std::size_t i = 0; i < kCompared && i < args.size(); ++i)
+    values_[i] = bindings.value(args[i]).value_or(kUnbound);
+}
+
+BoundArguments BoundArguments::of_objects(std::span<const bb::ObjectId> objects) {
+  BoundArguments bound;
+  for (std::size_t i = 0; i < kCompared && i < objects.size(); ++i) bound.values_[i] = objects[i];
+  return bound;
+}
+
 bool possibly_codesignate_all(const bb::Codesignation& bindings, std::span<const bb::VarId> a,
                               std::span<const bb::VarId> b) {
   if (a.size() != b.size()) return false;

@@ -5,6 +5,9 @@
 // lets through may still fail when the plan posts the bindings (the fix is
 // then not applicable), but one it rejects could never be posted.
 
+#include <array>
+#include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -25,6 +28,34 @@ bool necessarily_codesignate_all(const blackboard::Codesignation& bindings,
 bool possibly_codesignate_all(const blackboard::Codesignation& bindings,
                               std::span<const blackboard::VarId> a,
                               std::span<const blackboard::VarId> b);
+
+// The constants a literal's leading arguments are bound to, read once, so
+// that a search over many candidate literals rules most out by comparing
+// integers before it asks the codesignation: two different constants never
+// codesignate, under either reading. Planning binds most arguments early,
+// which makes this the test that settles most candidates in a long plan.
+class BoundArguments {
+ public:
+  static constexpr std::size_t kCompared = 3;
+  static constexpr blackboard::ObjectId kUnbound = std::numeric_limits<blackboard::ObjectId>::max();
+
+  BoundArguments() { values_.fill(kUnbound); }
+  BoundArguments(const blackboard::Codesignation& bindings,
+                 std::span<const blackboard::VarId> args);
+  // A ground atom's objects (the node of object o is o).
+  static BoundArguments of_objects(std::span<const blackboard::ObjectId> objects);
+
+  // Some position is bound to one constant here and another there.
+  bool apart_from(const BoundArguments& other) const {
+    for (std::size_t i = 0; i < kCompared; ++i)
+      if (values_[i] != other.values_[i] && values_[i] != kUnbound && other.values_[i] != kUnbound)
+        return true;
+    return false;
+  }
+
+ private:
+  std::array<blackboard::ObjectId, kCompared> values_;
+};
 
 // Whether a fresh instance of a schema literal's arguments (`terms` over
 // `parameters`: a constant, or a parameter of its declared type) could

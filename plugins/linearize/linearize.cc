@@ -1,12 +1,11 @@
 #include "plugins/linearize/linearize.h"
 
 #include <algorithm>
-#include <array>
-#include <limits>
 #include <span>
 #include <sstream>
 
 #include "blackboard/plan_names.h"
+#include "plugins/common/literal_match.h"
 #include "plugins/common/threats.h"
 
 namespace ipem::plugins::linearize {
@@ -22,9 +21,6 @@ using knowledge_sources::OptionValues;
 using knowledge_sources::StepRange;
 
 constexpr double kOrderCost = 1;
-// How many leading arguments detect compares by their constants.
-constexpr std::size_t kComparedArguments = 3;
-constexpr bb::ObjectId kUnbound = std::numeric_limits<bb::ObjectId>::max();
 constexpr double kSeparateCost = 1;
 
 class Linearize final : public KnowledgeSource {
@@ -55,25 +51,14 @@ class Linearize final : public KnowledgeSource {
           }
     if (!any) return;
     // Each range with what the test below reads of it, read once per block,
-    // with the constants its first arguments are bound to: an effect whose
-    // argument is bound to another constant at the same place cannot
-    // clobber it under either reading (two constants never codesignate).
-    // Planning binds most arguments early, so this integer test settles
-    // most of the hundreds of ranges a long plan has on one predicate.
+    // with the constants its arguments are bound to (common::BoundArguments).
     const bb::Codesignation& bindings = plan.bindings();
-    const auto bound_to = [&](const bb::PlanLiteral& literal) {
-      std::array<bb::ObjectId, kComparedArguments> values;
-      values.fill(kUnbound);
-      for (std::size_t i = 0; i < values.size() && i < literal.args.size(); ++i)
-        values[i] = bindings.value(literal.args[i]).value_or(kUnbound);
-      return values;
-    };
     struct Protected {
       bb::RangeId id;
       bb::StepId producer;
       bb::StepId consumer;
       bb::PlanLiteral literal;
-      std::array<bb::ObjectId, kComparedArguments> values;
+      common::BoundArguments bound;
     };
     std::vector<std::vector<Protected>> by_predicate(wanted.size());
     for (bb::RangeId r = 0; r < plan.range_count(); ++r)
@@ -81,14 +66,9 @@ class Linearize final : public KnowledgeSource {
         const bb::PlanLiteral literal = plan.consumed_literal(r);
         if (literal.predicate < by_predicate.size() && wanted[literal.predicate])
           by_predicate[literal.predicate].push_back(
-              {r, plan.range(r).producer, plan.range(r).consumer, literal, bound_to(literal)});
+              {r, plan.range(r).producer, plan.range(r).consumer, literal,
+               common::BoundArguments(bindings, literal.args)});
       }
-    const auto other_constant = [](const std::array<bb::ObjectId, kComparedArguments>& a,
-                                   const std::array<bb::ObjectId, kComparedArguments>& b) {
-      for (std::size_t i = 0; i < a.size(); ++i)
-        if (a[i] != b[i] && a[i] != kUnbound && b[i] != kUnbound) return true;
-      return false;
-    };
     // common::threatens, its tests reordered: the sign, the constants, then
     // the two order bits, which rule out most pairs of a plan ordered as far
     // as its ranges need, and only then the codesignation.
@@ -98,12 +78,12 @@ class Linearize final : public KnowledgeSource {
       for (std::uint32_t e = 0; e < effects.size(); ++e) {
         const bb::PlanLiteral& effect = effects[e];
         if (effect.predicate >= by_predicate.size()) continue;
-        const std::array<bb::ObjectId, kComparedArguments> values = bound_to(effect);
+        const common::BoundArguments bound(bindings, effect.args);
         for (const Protected& range : by_predicate[effect.predicate])
           if (range.literal.positive != effect.positive &&
-              range.literal.args.size() == effect.args.size() &&
-              !other_constant(values, range.values) && step != range.producer &&
-              step != range.consumer && plan.possibly_before(range.producer, step) &&
+              range.literal.args.size() == effect.args.size() && !bound.apart_from(range.bound) &&
+              step != range.producer && step != range.consumer &&
+              plan.possibly_before(range.producer, step) &&
               plan.possibly_before(step, range.consumer) &&
               common::literal_clobbers(bindings, effect, range.literal, mode_))
             out.push_back(Flaw{0, {step, e, range.id, 0}});

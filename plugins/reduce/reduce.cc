@@ -164,11 +164,15 @@ class Reduce final : public KnowledgeSource {
     const bb::Codesignation& bindings = plan.bindings();
     std::vector<Fix> out;
 
+    // Candidates bound to other objects than the precondition go first, by
+    // comparing integers (common::BoundArguments).
+    const common::BoundArguments bound(bindings, needed.args);
     if (needed.positive) {
       for (bb::CwdFactId f = 0; f < plan.cwd_slot_count(); ++f) {
         if (!plan.cwd_fact_alive(f)) continue;
         const bb::GroundAtom& fact = plan.cwd_fact(f);
         if (fact.predicate == needed.predicate &&
+            !bound.apart_from(common::BoundArguments::of_objects(fact.args)) &&
             common::possibly_codesignate_all(bindings, fact.args, needed.args))
           out.push_back(Fix{kPrior, {bb::kBeginStep, f}, true, kPriorCost});
       }
@@ -185,6 +189,7 @@ class Reduce final : public KnowledgeSource {
       const std::span<const bb::PlanLiteral> effects = plan.effects(producer);
       for (std::uint32_t e = 0; e < effects.size(); ++e) {
         if (!same_kind(effects[e], needed) ||
+            bound.apart_from(common::BoundArguments(bindings, effects[e].args)) ||
             !common::possibly_codesignate_all(bindings, effects[e].args, needed.args))
           continue;
         if (prior) {
