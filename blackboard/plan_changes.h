@@ -96,9 +96,12 @@ class PlanChanges {
   // domain, can_denote, is_ivar, separated), in the same sense: the
   // regrouped ones, the classes of separations posted or withdrawn and of
   // Ivars settled, and the classes not bound to a constant that are
-  // separated from any of these (a class that gains a constant takes that
-  // object from the domains of the classes separated from it; a bound class
-  // keeps its one object). And their steps.
+  // separated from any of these, and from those in turn (a class that gains
+  // a constant takes that object from the domains of the classes separated
+  // from it, and whether a class may take a constant depends on whether
+  // its partners keep another object; a bound class keeps its one object
+  // and reads its partners only for that, so the reach stops there). And
+  // their steps.
   const IdSet& rebound_nodes() const { return rebound_nodes_; }
   const IdSet& rebound_steps() const { return rebound_steps_; }
   // CWD slots added and removed, ascending.
