@@ -267,10 +267,14 @@ bool Codesignation::joined_classes(std::size_t from, std::size_t to) const {
   return false;
 }
 
-bool Codesignation::append_joined_members(std::size_t from, std::size_t to,
-                                          std::vector<VarId>& out) const {
+bool Codesignation::withdrawn_since(std::size_t from) const {
   for (std::size_t i = from; i < trail_.size(); ++i)
-    if (trail_[i].change == Change::kWithdraw) return false;
+    if (trail_[i].change == Change::kWithdraw) return true;
+  return false;
+}
+
+void Codesignation::append_joined_members(std::size_t from, std::size_t to,
+                                          std::vector<VarId>& out) const {
   to = std::min(to, trail_.size());
   std::vector<VarId> members;
   for (std::size_t i = from; i < to; ++i) {
@@ -293,7 +297,6 @@ bool Codesignation::append_joined_members(std::size_t from, std::size_t to,
       if (up == record.child) out.push_back(member);
     }
   }
-  return true;
 }
 
 void Codesignation::append_own_separated_roots(VarId v, std::vector<VarId>& out) const {

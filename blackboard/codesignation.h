@@ -162,10 +162,12 @@ class Codesignation {
   // already could not take its constant), so only the unbound side's
   // members are appended; any other union appends the whole class. Planning
   // binds many variables to the same few objects, so this keeps a binding
-  // from reaching every step that names that object. False, appending
-  // nothing, when a withdraw since `from` rebuilt the classes, so that the
-  // trail no longer tells the sides apart.
-  bool append_joined_members(std::size_t from, std::size_t to, std::vector<VarId>& out) const;
+  // from reaching every step that names that object. Only while no
+  // withdraw since `from` has rebuilt the classes (withdrawn_since): the
+  // trail no longer tells the sides apart after one.
+  void append_joined_members(std::size_t from, std::size_t to, std::vector<VarId>& out) const;
+  // Whether a withdraw in trail positions [from, now) rebuilt the classes.
+  bool withdrawn_since(std::size_t from) const;
   // The roots of the classes linked by a non-codesignation to v itself (not
   // to the other members of its class), appended to `out`.
   void append_own_separated_roots(VarId v, std::vector<VarId>& out) const;

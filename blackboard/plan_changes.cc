@@ -87,6 +87,9 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
   const auto trail_end = [&](std::size_t event) {
     return event + 1 < events_.size() ? undo_[event + 1].binding_mark : bindings_.mark();
   };
+  // The trail tells the sides of each union apart unless a withdraw has
+  // rebuilt the classes since the mark; then whole classes count.
+  const bool sides_known = !bindings_.withdrawn_since(undo_[mark].binding_mark);
   for (std::size_t i = mark; i < events_.size(); ++i) {
     const Event& event = events_[i];
     changes.kinds_ |= event_mask(event.kind);
@@ -96,10 +99,12 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
         // Its arguments are new nodes; the bindings it posted changed the
         // classes they joined as append_joined_members says.
         const std::vector<VarId>& args = steps_[event.step].args;
-        if (bindings_.append_joined_members(undo_[i].binding_mark, trail_end(i), joined))
+        if (sides_known) {
+          bindings_.append_joined_members(undo_[i].binding_mark, trail_end(i), joined);
           joined.insert(joined.end(), args.begin(), args.end());
-        else
+        } else {
           regroup.insert(regroup.end(), args.begin(), args.end());
+        }
         break;
       }
       case EventKind::kStepRemoved:
@@ -119,8 +124,9 @@ PlanChanges Plan::changes_since(std::size_t mark) const {
         // add_range posts its codesignations even between nodes that
         // already codesignate; those join nothing.
         const std::size_t end = trail_end(i);
-        if (!bindings_.append_joined_members(undo_[i].binding_mark, end, joined) &&
-            bindings_.joined_classes(undo_[i].binding_mark, end)) {
+        if (sides_known) {
+          bindings_.append_joined_members(undo_[i].binding_mark, end, joined);
+        } else if (bindings_.joined_classes(undo_[i].binding_mark, end)) {
           regroup.push_back(event.lhs);
           regroup.push_back(event.rhs);
         }

@@ -421,6 +421,14 @@ bool Scheduler::switch_to(std::uint32_t target) {
   return true;
 }
 
+std::optional<double> Scheduler::rate(const Agenda& agenda) {
+  std::string what;
+  const auto value =
+      call_strategy([&] { return strategy_.strategy->evaluate(*plan_, agenda.entries()); }, what);
+  if (!value) strategy_failed("evaluate", what);
+  return value;
+}
+
 RunStatus Scheduler::best_first_cycle() {
   if (open_.empty())
     return finish(RunStatus::kNoSolution, "the search space is exhausted: the problem has no plan");
@@ -440,10 +448,8 @@ RunStatus Scheduler::best_first_cycle() {
   if (!evaluated && !agenda->empty()) {
     // A deferred child: its own value now; refined only if no open plan is
     // better (OpenOrder's "after": it would come after the best one).
-    std::string what;
-    const auto own_value = call_strategy(
-        [&] { return strategy_.strategy->evaluate(*plan_, agenda->entries()); }, what);
-    if (!own_value) return strategy_failed("evaluate", what);
+    const std::optional<double> own_value = rate(*agenda);
+    if (!own_value) return status_;
     if (std::isnan(*own_value) || std::isinf(*own_value)) {
       ++statistics_.pruned;
       return status_;
@@ -506,10 +512,8 @@ RunStatus Scheduler::best_first_cycle() {
     current_ = child;
     const std::unique_ptr<Agenda> child_agenda = detect();
     if (!child_agenda) return status_;
-    std::string what;
-    const auto child_value = call_strategy(
-        [&] { return strategy_.strategy->evaluate(*plan_, child_agenda->entries()); }, what);
-    if (!child_value) return strategy_failed("evaluate", what);
+    const std::optional<double> child_value = rate(*child_agenda);
+    if (!child_value) return status_;
     // A flawless child is a solution now: testing it here saves expanding
     // the whole open list down to its value first.
     if (child_agenda->empty()) {

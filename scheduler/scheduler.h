@@ -302,6 +302,9 @@ class Scheduler {
   // Applies the policy to a failure; true when the run goes on.
   bool handle(knowledge_sources::PluginFailure failure);
   RunStatus strategy_failed(std::string_view call, std::string what);
+  // The strategy's evaluate on the current plan with its agenda; nullopt,
+  // the run stopped, when the strategy threw.
+  std::optional<double> rate(const Agenda& agenda);
   RunStatus finish(RunStatus status, std::string message);
   std::string exhausted_message() const;
 

@@ -28,10 +28,11 @@ inline blackboard::StepId conflict_clobberer(const knowledge_sources::Flaw& flaw
 inline constexpr std::uint32_t kReducePrior = 0;
 inline constexpr std::uint32_t kReduceParallel = 1;
 inline constexpr std::uint32_t kReduceNew = 2;
-// The producer a reduce fix links to, or kNoStep for a new step.
-inline blackboard::StepId precondition_fix_producer(const knowledge_sources::Fix& fix) {
-  return fix.kind == kReducePrior || fix.kind == kReduceParallel ? fix.data[0]
-                                                                 : blackboard::kNoStep;
+// The producer a reduce prior or parallel fix links to.
+inline std::optional<blackboard::StepId> precondition_fix_producer(
+    const knowledge_sources::Fix& fix) {
+  if (fix.kind != kReducePrior && fix.kind != kReduceParallel) return std::nullopt;
+  return fix.data[0];
 }
 // The action of the step a reduce `new` fix adds.
 inline std::optional<blackboard::ActionId> precondition_fix_action(
