@@ -95,6 +95,15 @@ struct Event {
   friend bool operator==(const Event&, const Event&) = default;
 };
 
+// Whether the event is the world's, not the planner's: a CWD fact added or
+// removed, an Ivar settled, a step timed out. Each one moves the plan's world
+// clock (Plan::world_epoch).
+inline bool is_world_event(const Event& event) {
+  return event.kind == EventKind::kCwdFactAdded || event.kind == EventKind::kCwdFactRemoved ||
+         event.kind == EventKind::kIvarSettled ||
+         (event.kind == EventKind::kStepStateChanged && event.new_state == StepState::kTimedOut);
+}
+
 // One line naming the event and its meaningful fields, for logs and traces.
 std::string describe_event(const Event& event);
 

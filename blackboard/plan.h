@@ -360,11 +360,6 @@ class Plan {
   void record(const Event& event, UndoRecord undo);
   void revert(const Event& event, UndoRecord& undo);
   void notify(const Event& event, bool undone);
-  static bool is_world_event(const Event& event) {
-    return event.kind == EventKind::kCwdFactAdded || event.kind == EventKind::kCwdFactRemoved ||
-           event.kind == EventKind::kIvarSettled ||
-           (event.kind == EventKind::kStepStateChanged && event.new_state == StepState::kTimedOut);
-  }
 
   const PlanningTask* task_;
   OrderGraph order_;

@@ -39,11 +39,6 @@ bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect,
          plan.possibly_before(clobberer, protection.consumer);
 }
 
-namespace {
-
-// threatens() for every step, but only over the steps that may fall between
-// the producer and the consumer: the complement of the producer's
-// predecessors and the consumer's successors, a word at a time.
 bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode) {
   if (!plan.range_alive(range)) return false;
   const bb::Range& protection = plan.range(range);
@@ -62,8 +57,6 @@ bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignati
     }
   return false;
 }
-
-}  // namespace
 
 bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignation mode) {
   if (!plan.alive(step)) return false;

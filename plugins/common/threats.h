@@ -56,6 +56,13 @@ bool literal_clobbers(const blackboard::Codesignation& bindings,
 bool threatens(const blackboard::Plan& plan, blackboard::StepId clobberer, std::uint32_t effect,
                blackboard::RangeId range, ThreatCodesignation mode);
 
+// Whether some step threatens live range `range`: threatens() for every
+// step, but only over the steps that may fall between the producer and the
+// consumer (the complement of the producer's predecessors and the consumer's
+// successors, a word at a time), with no index to build.
+bool range_threatened(const blackboard::Plan& plan, blackboard::RangeId range,
+                      ThreatCodesignation mode);
+
 // Whether `step` takes part in some threat: as the clobberer, or as the
 // producer or consumer of the threatened range.
 bool involved_in_threat(const blackboard::Plan& plan, blackboard::StepId step,

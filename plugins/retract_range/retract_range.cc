@@ -36,21 +36,6 @@ bool lost_support(const bb::Plan& plan, bb::StepId step) {
   return supported < preconditions;
 }
 
-// The step effects that may clobber, by predicate: what a threat test has
-// to look at for a range protecting a literal of that predicate.
-using EffectIndex = std::vector<std::vector<std::pair<bb::StepId, std::uint32_t>>>;
-
-EffectIndex clobbering_effects(const bb::Plan& plan) {
-  EffectIndex index(plan.domain().predicates.size());
-  for (bb::StepId s = 0; s < plan.step_count(); ++s) {
-    if (!common::can_clobber(plan, s)) continue;
-    const std::span<const bb::PlanLiteral> effects = plan.effects(s);
-    for (std::uint32_t e = 0; e < effects.size(); ++e)
-      if (effects[e].predicate < index.size()) index[effects[e].predicate].emplace_back(s, e);
-  }
-  return index;
-}
-
 class RetractRange final : public KnowledgeSource {
  public:
   explicit RetractRange(const OptionValues& options)
@@ -66,43 +51,103 @@ class RetractRange final : public KnowledgeSource {
     // ranges were made: the usual case, answered without looking further.
     if (plan.world_epoch() == 0) return;
     const auto last = std::min<bb::StepId>(steps.last, static_cast<bb::StepId>(plan.step_count()));
-    std::optional<EffectIndex> effects;  // built once per call, when a range needs it
     for (bb::StepId consumer = steps.first; consumer < last; ++consumer) {
       if (!plan.alive(consumer) || plan.state(consumer) != bb::StepState::kUnexecuted) continue;
       for (const bb::RangeId r : plan.ranges_consumed_by(consumer)) {
         if (!candidate(plan, r)) continue;
-        if (!effects) effects = clobbering_effects(plan);
-        if (const std::optional<std::uint32_t> reason = contested(plan, r, *effects))
+        if (const std::optional<std::uint32_t> reason = contested(plan, r))
           out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, *reason}});
       }
     }
   }
 
-  // Which events can make a range contested where it was not: anything
-  // that moves the world's clock or the steps' states, adds a step that may
-  // clobber, takes an order away, or (read necessarily) joins bindings, may
-  // do so anywhere, and the whole plan is looked at again. An order added
-  // or (read possibly) a binding or separation added only takes threats
-  // away, so only the kept flaws can change. A range removed leaves its
-  // consumer with an open precondition, so the ranges that consumer
-  // produces may now have a producer without support.
+  // Where a flaw can have come or gone. The world's own change (a CWD fact,
+  // an Ivar, a time-out) makes every range of the plan one made before it:
+  // the whole plan is looked at again, once per observation. Otherwise a
+  // range already made before the change becomes contested only by a new
+  // threat or by its producer losing support:
+  // - a threat from a step that may clobber it now and did not: a step
+  //   added or expanded, one that lost an order (it may fall inside more
+  //   ranges; and the ranges it produces or consumes may hold more steps),
+  //   one whose arguments may codesignate with more (bindings withdrawn, or
+  //   joined when threats are read necessarily), and the ranges whose own
+  //   literal was so rebound;
+  // - a producer losing support: a range it consumed was removed.
+  // An order added, or (read possibly) a binding or separation added, only
+  // takes threats away, and a state change only takes a consumer or a
+  // producer out of the question: the kept flaws' consumers, looked at
+  // again, cover those.
   void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
                         std::span<const Flaw> cached, AnchorSet& anchors) const override {
     for (const Flaw& flaw : cached) anchors.add(flaw.key[0]);
-    using bb::EventKind;
-    bb::EventMask anywhere =
-        EventKind::kCwdFactAdded | EventKind::kCwdFactRemoved | EventKind::kIvarSettled |
-        EventKind::kStepStateChanged | EventKind::kStepAdded | EventKind::kStepRemoved |
-        EventKind::kStepExpanded | EventKind::kOrderRemoved | EventKind::kBindingsWithdrawn;
-    if (mode_ == common::ThreatCodesignation::kNecessary)
-      anywhere |= bb::event_mask(EventKind::kBindingAdded);
-    if ((changes.kinds() & anywhere) != 0) {
+    if (plan.world_epoch() == 0) return;
+    const std::span<const bb::Event> events = changes.events();
+    if (std::any_of(events.begin(), events.end(), bb::is_world_event)) {
       anchors.add_whole_plan();
       return;
     }
-    for (const bb::RangeId removed : changes.removed_ranges())
-      for (const bb::RangeId r : plan.ranges_produced_by(plan.range(removed).consumer))
+    const auto add_consumers = [&](std::span<const bb::RangeId> ranges) {
+      for (const bb::RangeId r : ranges)
         if (plan.range_alive(r)) anchors.add(plan.range(r).consumer);
+    };
+    for (const bb::RangeId removed : changes.removed_ranges())
+      add_consumers(plan.ranges_produced_by(plan.range(removed).consumer));
+    for (const bb::StepId step : changes.unordered_steps().ids()) {
+      add_consumers(plan.ranges_produced_by(step));
+      add_consumers(plan.ranges_consumed_by(step));
+    }
+
+    using bb::EventKind;
+    bb::EventMask rebinding = bb::event_mask(EventKind::kBindingsWithdrawn);
+    if (mode_ == common::ThreatCodesignation::kNecessary)
+      rebinding |= bb::event_mask(EventKind::kBindingAdded);
+    const bool rebound = (changes.kinds() & rebinding) != 0;
+    const bb::IdSet& bound_nodes = mode_ == common::ThreatCodesignation::kPossible
+                                       ? changes.rebound_nodes()
+                                       : changes.regrouped_nodes();
+    const bb::IdSet& bound_steps = mode_ == common::ThreatCodesignation::kPossible
+                                       ? changes.rebound_steps()
+                                       : changes.regrouped_steps();
+    std::vector<bb::StepId> clobberers;
+    const auto add_clobberers = [&](const bb::IdSet& steps) {
+      for (const bb::StepId step : steps.ids())
+        if (step < plan.step_count() && common::can_clobber(plan, step)) clobberers.push_back(step);
+    };
+    add_clobberers(changes.changed_steps());
+    add_clobberers(changes.unordered_steps());
+    if (rebound) add_clobberers(bound_steps);
+    std::sort(clobberers.begin(), clobberers.end());
+    clobberers.erase(std::unique(clobberers.begin(), clobberers.end()), clobberers.end());
+    if (clobberers.empty() && !(rebound && !bound_nodes.empty())) return;
+
+    for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
+      if (!candidate(plan, r)) continue;
+      const bb::StepId consumer = plan.range(r).consumer;
+      if (plan.state(consumer) != bb::StepState::kUnexecuted) continue;
+      const bb::PlanLiteral literal = plan.consumed_literal(r);
+      const bool literal_rebound =
+          rebound && std::any_of(literal.args.begin(), literal.args.end(),
+                                 [&](bb::VarId node) { return bound_nodes.contains(node); });
+      if (literal_rebound) {
+        anchors.add(consumer);
+        continue;
+      }
+      const bb::Range& protection = plan.range(r);
+      for (const bb::StepId step : clobberers) {
+        // The order bits first: most ranges lie before or after the step.
+        if (step == protection.producer || step == consumer ||
+            !plan.possibly_before(protection.producer, step) ||
+            !plan.possibly_before(step, consumer))
+          continue;
+        const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+        if (std::any_of(effects.begin(), effects.end(), [&](const bb::PlanLiteral& effect) {
+              return common::literal_clobbers(plan.bindings(), effect, literal, mode_);
+            })) {
+          anchors.add(consumer);
+          break;
+        }
+      }
+    }
   }
 
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
@@ -150,12 +195,8 @@ class RetractRange final : public KnowledgeSource {
     return plan.range_alive(r) && plan.made_before_world_change(r) && !plan.range_unsupported(r);
   }
 
-  std::optional<std::uint32_t> contested(const bb::Plan& plan, bb::RangeId r,
-                                         const EffectIndex& effects) const {
-    const bb::PlanLiteral literal = plan.consumed_literal(r);
-    if (literal.predicate < effects.size())
-      for (const auto& [step, effect] : effects[literal.predicate])
-        if (common::threatens(plan, step, effect, r, mode_)) return kThreatened;
+  std::optional<std::uint32_t> contested(const bb::Plan& plan, bb::RangeId r) const {
+    if (common::range_threatened(plan, r, mode_)) return kThreatened;
     if (lost_support(plan, plan.range(r).producer)) return kProducerUnsupported;
     return std::nullopt;
   }
@@ -166,16 +207,7 @@ class RetractRange final : public KnowledgeSource {
         plan.state(flaw.key[0]) != bb::StepState::kUnexecuted)
       return false;
     if (flaw.key[3] == kProducerUnsupported) return lost_support(plan, plan.range(range).producer);
-    const bb::PlanLiteral literal = plan.consumed_literal(range);
-    for (bb::StepId s = 0; s < plan.step_count(); ++s) {
-      if (!common::can_clobber(plan, s)) continue;
-      const std::span<const bb::PlanLiteral> effects = plan.effects(s);
-      for (std::uint32_t e = 0; e < effects.size(); ++e)
-        if (effects[e].predicate == literal.predicate &&
-            common::threatens(plan, s, e, range, mode_))
-          return true;
-    }
-    return false;
+    return common::range_threatened(plan, range, mode_);
   }
 
   KnowledgeSourceInfo info_;
