@@ -53,6 +53,10 @@ class Replay {
     complete_ = i == n_ && gs::is_goal(g_.end_goals, state.data());
   }
 
+  bool same_grounding(const replay::Grounding& other) const {
+    return g_.actions == other.actions && g_.end_goals.positive == other.end_goals.positive &&
+           g_.end_goals.negative == other.end_goals.negative;
+  }
   // The steps still apply and reach the goals (some may be dropped).
   bool complete() const { return complete_; }
   AdaptedSequence as_is() const {
@@ -64,8 +68,11 @@ class Replay {
   // A window [begin, end) of the old steps to replace by a bridge from the
   // state before `begin` into the weakest precondition of the suffix from
   // `end`; h is the bridge's estimate, cost the sequence's length with it.
+  // `relaxed`: the bridge h's relaxed plan makes as it is, if it does
+  // (SearchSpace::estimate).
   struct Window {
     std::size_t begin = 0, end = 0, h = 0, cost = 0;
+    std::optional<std::vector<std::uint32_t>> relaxed;
   };
   // The windows around the failing step k, at most `extra` on each side:
   // begin < k puts the bridge in earlier (the steps from there on replayed
@@ -76,20 +83,33 @@ class Replay {
     const std::size_t k = failure_, first = g_.remaining.executing;
     for (std::size_t end = n_ + 1; end-- > k + 1;)
       if (need_.satisfied(end, before_.back())) {
-        out.push_back({k, end, 0, cost(k, end, 0)});
+        out.push_back({k, end, 0, cost(k, end, 0), std::vector<std::uint32_t>{}});
         break;
       }
-    const auto add = [&](std::size_t begin, std::size_t end) {
-      if (!need_.valid[end]) return;
-      const gs::Goals goals = need_.goals(task_, end);
-      if (!reachable_together(goals.positive, state_before(begin))) return;
-      const std::uint64_t h = space.estimate(state_before(begin), goals);
-      if (h != gs::FfHeuristic::kInfinite)
-        out.push_back({begin, end, static_cast<std::size_t>(h),
-                       cost(begin, end, static_cast<std::size_t>(h))});
+    // The windows from one state, estimated in one exploration.
+    std::vector<std::size_t> ends;
+    std::vector<gs::Goals> goals;
+    const auto add = [&](std::size_t begin, std::size_t last_end) {
+      ends.clear();
+      goals.clear();
+      for (std::size_t end = begin; end <= last_end; ++end) {
+        if (!need_.valid[end]) continue;
+        gs::Goals wanted = need_.goals(task_, end);
+        if (!reachable_together(wanted.positive, state_before(begin))) continue;
+        ends.push_back(end);
+        goals.push_back(std::move(wanted));
+      }
+      if (ends.empty()) return;
+      std::vector<guides::SearchSpace::Estimate> estimates =
+          space.estimates(state_before(begin), goals);
+      for (std::size_t i = 0; i < ends.size(); ++i) {
+        if (estimates[i].h == gs::FfHeuristic::kInfinite) continue;
+        const auto h = static_cast<std::size_t>(estimates[i].h);
+        out.push_back({begin, ends[i], h, cost(begin, ends[i], h), std::move(estimates[i].bridge)});
+      }
     };
-    for (std::size_t begin = k - std::min(k - first, extra); begin <= k; ++begin) add(begin, begin);
-    for (std::size_t end = k + 1; end <= std::min(n_, k + extra); ++end) add(k, end);
+    for (std::size_t begin = k - std::min(k - first, extra); begin < k; ++begin) add(begin, begin);
+    add(k, std::min(n_, k + extra));
     return out;
   }
 
@@ -266,10 +286,14 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
   // re-bound around it). Either may need no bridge at all.
   std::vector<Replay> replays;
   replays.reserve(2);
-  for (const bool loosen : {true, false})
-    if (std::optional<replay::Grounding> grounding =
-            replay::ground_steps(plan, space, hint, *remaining, start, loosen))
+  for (const bool loosen : {true, false}) {
+    std::optional<replay::Grounding> grounding =
+        replay::ground_steps(plan, space, hint, *remaining, start, loosen);
+    // Where the world moved nothing the steps name, both come out alike:
+    // one replay of them is enough.
+    if (grounding && !(replays.size() == 1 && replays[0].same_grounding(*grounding)))
       replays.emplace_back(space, std::move(*grounding), start);
+  }
   for (const Replay& r : replays)
     if (r.complete()) return r.as_is();
 
@@ -288,6 +312,24 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
       [](const Candidate& a, const Candidate& b) { return a.window.cost < b.window.cost; });
   std::optional<AdaptedSequence> best;
   std::size_t best_cost = 0, searches = 0, searches_since_found = 0;
+  const auto consider = [&](const Candidate& candidate, const std::vector<std::uint32_t>& bridge) {
+    const Replay& r = replays[candidate.replay];
+    const std::size_t cost = r.cost(candidate.window.begin, candidate.window.end, bridge.size());
+    if (!best || cost < best_cost) {
+      best = r.with_bridge(candidate.window, bridge);
+      best_cost = cost;
+    }
+  };
+  // First the relaxed plans as they are, which the estimates made: most
+  // detours the world asks for are what the relaxed plan says, and a search
+  // costs tens of evaluations, more where a window's goals cannot be
+  // reached (the search then runs out of its budget). Then the searches,
+  // from the cheapest window, unless a relaxed plan already did as well as
+  // the windows promise.
+  for (const Candidate& candidate : candidates) {
+    if (best && best_cost <= candidate.window.cost + 1) break;
+    if (candidate.window.relaxed) consider(candidate, *candidate.window.relaxed);
+  }
   for (const Candidate& candidate : candidates) {
     // The estimates are the FF heuristic's, which is off by a step or two
     // either way: a bridge within one step of the next estimate is as good
@@ -302,17 +344,15 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
     guides::ForwardSearchLimits bridge_limits = limits.replan;
     const std::size_t scale = (candidate.window.h + 1) * (candidate.window.h + 1);
     bridge_limits.max_expansions = std::min(limits.bridge_expansions, 16 * scale + 16);
-    // Improving a bridge is worth a quarter of what finding one may cost.
-    bridge_limits.improvement_expansions = bridge_limits.max_expansions / 4;
+    // The first bridge found, shortened by action elimination, is kept:
+    // improvement passes cost more than the cycles of the step or two they
+    // may save (bench/run_repair_bench.sh, one arm: the repair of a block
+    // moved at 50 blocks took fewer cycles and less time without them).
+    bridge_limits.improvement_expansions = 0;
     const Replay& r = replays[candidate.replay];
     if (const std::optional<std::vector<std::uint32_t>> bridge =
-            r.bridge(space, candidate.window, bridge_limits)) {
-      const std::size_t cost = r.cost(candidate.window.begin, candidate.window.end, bridge->size());
-      if (!best || cost < best_cost) {
-        best = r.with_bridge(candidate.window, *bridge);
-        best_cost = cost;
-      }
-    }
+            r.bridge(space, candidate.window, bridge_limits))
+      consider(candidate, *bridge);
   }
   if (best) return best;
 

@@ -53,6 +53,7 @@ std::uint64_t FfHeuristic::evaluate(const std::uint64_t* state,
                                     std::vector<std::uint32_t>& preferred) {
   applicable.clear();
   preferred.clear();
+  relaxed_actions_.clear();
   if (++stamp_ == 0) {  // the stamps wrapped: start them afresh
     std::fill(fact_stamp_.begin(), fact_stamp_.end(), 0);
     std::fill(action_stamp_.begin(), action_stamp_.end(), 0);
@@ -100,14 +101,25 @@ std::uint64_t FfHeuristic::evaluate(const std::uint64_t* state,
   }
   std::sort(applicable.begin(), applicable.end());
   applicable.erase(std::unique(applicable.begin(), applicable.end()), applicable.end());
-  return relaxed_plan(preferred);
+  return relaxed_plan(goal_facts_, &preferred);
 }
 
-std::uint64_t FfHeuristic::relaxed_plan(std::vector<std::uint32_t>& preferred) {
+std::uint64_t FfHeuristic::relaxed_plan_towards(std::span<const std::uint32_t> goal_facts) {
+  for (const std::uint32_t f : goal_facts)
+    if (cost(f) == kInfinite) {
+      relaxed_actions_.clear();
+      return kInfinite;
+    }
+  return relaxed_plan(goal_facts, nullptr);
+}
+
+std::uint64_t FfHeuristic::relaxed_plan(std::span<const std::uint32_t> goal_facts,
+                                        std::vector<std::uint32_t>* preferred) {
   ++plan_stamp_;
   std::uint64_t length = 0;
   stack_.clear();
-  for (const std::uint32_t f : goal_facts_)
+  relaxed_actions_.clear();
+  for (const std::uint32_t f : goal_facts)
     if (cost(f) > 0) stack_.push_back(f);
   while (!stack_.empty()) {
     const std::uint32_t f = stack_.back();
@@ -118,11 +130,16 @@ std::uint64_t FfHeuristic::relaxed_plan(std::vector<std::uint32_t>& preferred) {
     if (action_mark_[a] == plan_stamp_) continue;
     action_mark_[a] = plan_stamp_;
     ++length;
-    if (pre_sum_[a] == 0) preferred.push_back(a);
+    relaxed_actions_.push_back(a);
+    if (preferred && pre_sum_[a] == 0) preferred->push_back(a);
     for (const std::uint32_t p : task_.pre_facts[a])
       if (cost(p) > 0 && fact_mark_[p] != plan_stamp_) stack_.push_back(p);
   }
-  std::sort(preferred.begin(), preferred.end());
+  if (preferred) std::sort(preferred->begin(), preferred->end());
+  // A supporter of an action's precondition costs less than the action
+  // (unit costs: its precondition's cost is the supporter's plus one).
+  std::stable_sort(relaxed_actions_.begin(), relaxed_actions_.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return pre_sum_[a] < pre_sum_[b]; });
   return length;
 }
 

@@ -32,6 +32,20 @@ class FfHeuristic {
   std::uint64_t evaluate(const std::uint64_t* state, std::vector<std::uint32_t>& applicable,
                          std::vector<std::uint32_t>& preferred);
 
+  // The relaxed plan length from the last evaluation's state towards
+  // `goal_facts` (kInfinite when one is out of reach), which that
+  // evaluation's goals must include: the exploration stopped at the last of
+  // its goals, by which every fact these need had its final cost and
+  // supporter. Several goal sets from one state, for one exploration
+  // towards their union. Sets relaxed_plan_actions().
+  std::uint64_t relaxed_plan_towards(std::span<const std::uint32_t> goal_facts);
+
+  // The actions of the last relaxed plan (evaluate, relaxed_plan_towards), in an order in which
+  // each one's relaxed preconditions come from the state or from actions
+  // before it (ascending h_add of their preconditions). Empty after a dead
+  // end or when the goals held.
+  std::span<const std::uint32_t> relaxed_plan_actions() const { return relaxed_actions_; }
+
  private:
   static constexpr std::uint64_t kCap = std::uint64_t{1} << 48;
 
@@ -41,7 +55,8 @@ class FfHeuristic {
   void touch_action(std::uint32_t a);
   void reach(std::uint32_t fact, std::uint64_t cost, std::uint32_t action);
   void fire(std::uint32_t a, std::vector<std::uint32_t>& applicable);
-  std::uint64_t relaxed_plan(std::vector<std::uint32_t>& preferred);
+  std::uint64_t relaxed_plan(std::span<const std::uint32_t> goal_facts,
+                             std::vector<std::uint32_t>* preferred);
 
   using Entry = std::pair<std::uint64_t, std::uint32_t>;
   const GroundTask& task_;
@@ -58,6 +73,7 @@ class FfHeuristic {
   std::uint32_t goal_stamp_ = 0;
   std::vector<Entry> heap_;  // a min-heap of (cost, fact), stale entries skipped
   std::vector<std::uint32_t> stack_;
+  std::vector<std::uint32_t> relaxed_actions_;
 };
 
 }  // namespace ipem::plugins::guides::ground

@@ -114,10 +114,58 @@ std::optional<std::vector<std::uint32_t>> SearchSpace::bridge(const ground::Stat
   return std::move(found.actions);
 }
 
-std::uint64_t SearchSpace::estimate(const ground::State& state, const ground::Goals& goals) {
-  heuristic_.set_goals(goals.facts);
-  if (ground::is_goal(goals, state.data())) return 0;
-  return heuristic_.evaluate(state.data(), applicable_, preferred_);
+SearchSpace::Estimate SearchSpace::estimate(const ground::State& state,
+                                            const ground::Goals& goals) {
+  return estimates(state, std::span<const ground::Goals>(&goals, 1)).front();
+}
+
+std::vector<SearchSpace::Estimate> SearchSpace::estimates(const ground::State& state,
+                                                          std::span<const ground::Goals> goals) {
+  std::vector<Estimate> out(goals.size());
+  std::vector<std::uint32_t> all;
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    if (ground::is_goal(goals[g], state.data())) {
+      out[g].h = 0;
+      out[g].bridge.emplace();
+    } else {
+      all.insert(all.end(), goals[g].facts.begin(), goals[g].facts.end());
+    }
+  }
+  if (all.empty()) return out;
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  heuristic_.set_goals(all);
+  heuristic_.evaluate(state.data(), applicable_, preferred_);
+  for (std::size_t g = 0; g < goals.size(); ++g) {
+    if (out[g].h == 0) continue;
+    out[g].h = heuristic_.relaxed_plan_towards(goals[g].facts);
+    if (out[g].h != ground::FfHeuristic::kInfinite)
+      out[g].bridge = apply_relaxed_plan(state, goals[g]);
+  }
+  return out;
+}
+
+std::optional<std::vector<std::uint32_t>> SearchSpace::apply_relaxed_plan(
+    const ground::State& state, const ground::Goals& goals) const {
+  const std::span<const std::uint32_t> relaxed = heuristic_.relaxed_plan_actions();
+  std::vector<std::uint32_t> pending(relaxed.begin(), relaxed.end());
+  std::vector<std::uint32_t> actions;
+  ground::State reached = state;
+  for (bool progress = true; progress && !pending.empty();) {
+    progress = false;
+    for (auto it = pending.begin(); it != pending.end();) {
+      if (!ground::applicable(ground_, *it, reached.data())) {
+        ++it;
+        continue;
+      }
+      ground::apply(ground_, *it, reached.data());
+      actions.push_back(*it);
+      it = pending.erase(it);
+      progress = true;
+    }
+  }
+  if (!ground::is_goal(goals, reached.data())) return std::nullopt;
+  return ground::eliminate_actions(ground_, state, goals, std::move(actions));
 }
 
 }  // namespace ipem::plugins::guides

@@ -72,11 +72,27 @@ class SearchSpace {
   std::optional<std::vector<std::uint32_t>> bridge(const ground::State& start,
                                                    const ground::Goals& goals,
                                                    const ForwardSearchLimits& limits);
-  // h_FF of `state` towards `goals`; FfHeuristic::kInfinite when
-  // unreachable.
-  std::uint64_t estimate(const ground::State& state, const ground::Goals& goals);
+  // h_FF of `state` towards `goals` (FfHeuristic::kInfinite when
+  // unreachable) and, when finite, its relaxed plan applied as it is
+  // (YAHSP's lookahead, Vidal 2004): the actions in their relaxed order,
+  // each as soon as it applies, over passes until none does; `bridge` is
+  // that sequence, shortened by action elimination, when the goals then
+  // hold. No search: where the world made a short detour necessary, the
+  // relaxed plan usually is that detour, found for the price of the
+  // estimate.
+  struct Estimate {
+    std::uint64_t h = ground::FfHeuristic::kInfinite;
+    std::optional<std::vector<std::uint32_t>> bridge;
+  };
+  Estimate estimate(const ground::State& state, const ground::Goals& goals);
+  // The same for several goal sets from one state, for one exploration
+  // towards their union (FfHeuristic::relaxed_plan_towards).
+  std::vector<Estimate> estimates(const ground::State& state, std::span<const ground::Goals> goals);
 
  private:
+  // The last relaxed plan applied from `state` (estimates).
+  std::optional<std::vector<std::uint32_t>> apply_relaxed_plan(const ground::State& state,
+                                                               const ground::Goals& goals) const;
   SearchSpace(const blackboard::PlanningTask& task, ground::GroundTask ground,
               std::vector<blackboard::GroundAtom> built_from, std::vector<GroundGoal> goals,
               const LiftedGoal* lifted);

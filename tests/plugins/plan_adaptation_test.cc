@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "plugins/best_first/plan_guide.h"
+#include "plugins/guides/ground_search.h"
 #include "tests/plugins/execution_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -16,6 +17,7 @@ namespace {
 using best_first::AdaptationLimits;
 using best_first::AdaptedSequence;
 using best_first::PlanGuide;
+namespace gs = guides::ground;
 
 // pick-up a (s2), stack a b (s3), linked as retract_range_test.cc links
 // them: r0-r2 from BEGIN to s2, r3 holding a, r4 clear b, r5 on a b to END.
@@ -191,6 +193,81 @@ TEST_F(AdaptArm, AStepThatCanNeverApplyAgainIsReplacedAndDropped) {
 // No bridge within budget: the rest is planned again from the failing
 // step, and that plan does both old steps again after clearing a, so they
 // are kept, moved after its own steps, not dropped for twins.
+// SearchSpace::estimate's relaxed plan applied as it is, which adaptation
+// tries on every window before it searches.
+class RelaxedBridge : public AdaptArm {
+ protected:
+  gs::Goals goals(const std::vector<bb::GroundAtom>& positive) {
+    std::vector<std::uint32_t> atoms;
+    for (const bb::GroundAtom& a : positive) atoms.push_back(*space_->atom(a));
+    return gs::make_goals(space_->ground(), atoms, {});
+  }
+  gs::State state_now() { return space_->state(best_first::atoms_to_expect(plan_)); }
+  std::vector<guides::GroundStep> steps(const std::vector<std::uint32_t>& actions) {
+    std::vector<guides::GroundStep> out;
+    for (const std::uint32_t a : actions) out.push_back(space_->step(a));
+    return out;
+  }
+};
+
+TEST_F(RelaxedBridge, AOneStepDetourIsTheRelaxedPlan) {
+  drop_c_on_a();
+  ASSERT_TRUE(adapt());  // builds the space over the changed world
+  const guides::SearchSpace::Estimate clear_a =
+      space_->estimate(state_now(), goals({atom(task_, "clear", {"a"})}));
+  EXPECT_EQ(clear_a.h, 1u);  // unstack c a
+  ASSERT_TRUE(clear_a.bridge);
+  EXPECT_EQ(steps(*clear_a.bridge),
+            (std::vector<guides::GroundStep>{ground("unstack", {"c", "a"})}));
+}
+
+TEST_F(RelaxedBridge, ARelaxedPlanThatDoesNotApplyGivesNoBridge) {
+  drop_c_on_a();
+  ASSERT_TRUE(adapt());
+  // unstack c a, then pick-up a: the relaxed plan forgets that unstack
+  // takes the arm, which pick-up needs empty; put-down c is missing.
+  const guides::SearchSpace::Estimate holding_a =
+      space_->estimate(state_now(), goals({atom(task_, "holding", {"a"})}));
+  EXPECT_NE(holding_a.h, gs::FfHeuristic::kInfinite);
+  EXPECT_FALSE(holding_a.bridge);
+  // Goals that hold already: no step at all.
+  const guides::SearchSpace::Estimate on_c_a =
+      space_->estimate(state_now(), goals({atom(task_, "on", {"c", "a"})}));
+  EXPECT_EQ(on_c_a.h, 0u);
+  ASSERT_TRUE(on_c_a.bridge);
+  EXPECT_TRUE(on_c_a.bridge->empty());
+}
+
+TEST_F(RelaxedBridge, SeveralGoalSetsInOneExplorationAreEstimatedAsEachAlone) {
+  drop_c_on_a();
+  ASSERT_TRUE(adapt());
+  const std::vector<gs::Goals> sets = {
+      goals({atom(task_, "holding", {"a"})}),
+      goals({atom(task_, "clear", {"a"})}),
+      goals({atom(task_, "on", {"a", "b"})}),
+      goals({atom(task_, "on", {"c", "a"})}),
+      goals({atom(task_, "on", {"a", "c"}), atom(task_, "on", {"b", "a"})}),
+      goals({atom(task_, "clear", {"a"}), atom(task_, "holding", {"b"})}),
+  };
+  const gs::State state = state_now();
+  const std::vector<guides::SearchSpace::Estimate> together = space_->estimates(state, sets);
+  ASSERT_EQ(together.size(), sets.size());
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const guides::SearchSpace::Estimate alone = space_->estimate(state, sets[i]);
+    EXPECT_EQ(together[i].h, alone.h) << "goal set " << i;
+    EXPECT_EQ(together[i].bridge, alone.bridge) << "goal set " << i;
+    if (together[i].bridge) {
+      // A bridge applies from the state, step by step, and reaches its goals.
+      gs::State reached = state;
+      for (const std::uint32_t a : *together[i].bridge) {
+        ASSERT_TRUE(gs::applicable(space_->ground(), a, reached.data())) << "goal set " << i;
+        gs::apply(space_->ground(), a, reached.data());
+      }
+      EXPECT_TRUE(gs::is_goal(sets[i], reached.data())) << "goal set " << i;
+    }
+  }
+}
+
 TEST_F(AdaptArm, ARestPlannedAgainKeepsTheOldStepsItRedoes) {
   world_removes(plan_, "on-table", {"b"});
   world_removes(plan_, "clear", {"a"});
