@@ -41,7 +41,8 @@ constexpr const char* kUsage =
     "                      [--seeds K] [--first-seed S] [--events move,fail,hang,partial]\n"
     "                      [--effectors N,...] [--max-started N] [--time-limit SECONDS]\n"
     "                      [--strategies best-first,best-first/serendipity=true,ipem]\n"
-    "                      [--ipem-max-size N] [--threads T] [--write-problems DIR]\n";
+    "                      [--ipem-max-size N] [--threads T] [--write-problems DIR]\n"
+    "                      [--profile-control CTL,ACK]\n";
 
 struct Options {
   std::vector<const bench::ProblemFamily*> families{bench::all_families().begin(),
@@ -66,6 +67,8 @@ struct Options {
   // When set, every generated problem (and every changed state planned from
   // scratch) is written there as PDDL, so a run can be redone with `ipem plan`.
   std::string write_problems;
+  // A profiler's control and acknowledgement FIFOs (bench/README.md).
+  std::string profile_control, profile_ack;
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -170,6 +173,12 @@ Options parse_options(int argc, char** argv, const bench::Planners& planners) {
         usage_error("--write-problems: cannot make the folder '" + value + "'" +
                     (error ? ": " + error.message() : ""));
       options.write_problems = value;
+    } else if (arg == "--profile-control") {
+      const std::size_t comma = value.find(',');
+      if (comma == std::string::npos || comma == 0 || comma + 1 == value.size())
+        usage_error("--profile-control wants CONTROL,ACK (two FIFOs), not '" + value + "'");
+      options.profile_control = value.substr(0, comma);
+      options.profile_ack = value.substr(comma + 1);
     } else {
       usage_error("unknown option " + arg);
     }
@@ -195,8 +204,11 @@ int main(int argc, char** argv) {
   try {
     const bench::Planners planners;
     const Options options = parse_options(argc, argv, planners);
+    std::optional<bench::ProfilerControl> profiler;
+    if (!options.profile_control.empty())
+      profiler.emplace(options.profile_control, options.profile_ack);
     const bench::MeasureOptions measure{options.time_limit, options.threads, options.write_problems,
-                                        options.max_started};
+                                        options.max_started, profiler ? &*profiler : nullptr};
     std::cout << "repair_latency: " << options.seeds << " seeds from " << options.first_seed
               << ", time limit " << options.time_limit << " s per phase, detection threads "
               << options.threads << ", ipem strategy up to size " << options.ipem_max_size

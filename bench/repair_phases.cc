@@ -25,6 +25,22 @@ namespace sch = scheduler;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
+ProfilerControl::ProfilerControl(const std::string& control, const std::string& ack)
+    : control_(control), ack_(ack) {
+  if (!control_)
+    throw std::runtime_error("cannot open the profiler's control FIFO '" + control + "'");
+  if (!ack_)
+    throw std::runtime_error("cannot open the profiler's acknowledgement FIFO '" + ack + "'");
+}
+
+void ProfilerControl::command(const char* text) {
+  control_ << text << std::endl;
+  // The profiler polls its control FIFO: without waiting for its answer, a
+  // repair of a millisecond would be sampled late, over what comes after.
+  std::string answer;
+  std::getline(ack_, answer);
+}
+
 Planners::Planners() { plugins::register_builtin_plugins(registry_); }
 
 Planners::Assembly Planners::assemble(const std::string& spec) const {
@@ -144,7 +160,8 @@ class ExecutedRun {
  public:
   ExecutedRun(const Planners& planners, const RunConfig& config, const bb::PlanningTask& task,
               const MeasureOptions& options, Clock::time_point started, Run& run)
-      : config_(config),
+      : profiler_(options.profiler),
+        config_(config),
         task_(task),
         limit_(std::chrono::duration_cast<Clock::duration>(Seconds(options.time_limit))),
         max_started_(options.max_started),
@@ -201,6 +218,7 @@ class ExecutedRun {
         run_.started_before = world_.starts();
         break;
       case Stage::kRepair:
+        if (profiler_) profiler_->command("disable");
         if (!captured_) changed_ = cwd_atoms(plan);
         repair_.status = why;
         repair_.seconds = Seconds(Clock::now() - event_time_).count();
@@ -293,6 +311,7 @@ class ExecutedRun {
           for (const auto& [step, schema] : unexecuted_before_)
             repair_.kept += plan.alive(step) && plan.schema(step) == schema;
         stage_ = Stage::kDone;
+        if (profiler_) profiler_->command("disable");
         world_.stop_at(std::nullopt, "measured");
         return;
       case Stage::kDone:
@@ -310,6 +329,7 @@ class ExecutedRun {
       return;
     }
     stage_ = Stage::kRepair;
+    if (profiler_) profiler_->command("enable");
     run_.event_happened = true;
     if (config_.event != EventKind::kMove) run_.event = world_.fault_text();
     event_time_ = Clock::now();
@@ -326,6 +346,7 @@ class ExecutedRun {
     world_.stop_at(deadline_, "time limit");
   }
 
+  ProfilerControl* profiler_;
   const RunConfig& config_;
   const bb::PlanningTask& task_;
   const Clock::duration limit_;

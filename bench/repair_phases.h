@@ -29,6 +29,7 @@
 // Each phase (and the execution up to the event) has its own time limit.
 
 #include <cstdint>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -104,6 +105,20 @@ struct Run {
   std::optional<Phase> scratch;       // likewise
 };
 
+// A sampling profiler's control and acknowledgement FIFOs (`perf record
+// -D -1 --control fifo:CTL,ACK`): it is enabled when the event reaches the
+// executive and disabled when the repair ends, each command waited for, so
+// that a profile holds the repairs and nothing else.
+class ProfilerControl {
+ public:
+  ProfilerControl(const std::string& control, const std::string& ack);
+  void command(const char* text);  // "enable", "disable"
+
+ private:
+  std::ofstream control_;
+  std::ifstream ack_;
+};
+
 struct MeasureOptions {
   double time_limit = 60;  // seconds per phase
   int threads = 1;
@@ -111,6 +126,7 @@ struct MeasureOptions {
   // The event comes once k actions have started, k drawn between 0 and
   // half the initial plan's actions, and at most this many when set.
   std::optional<int> max_started;
+  ProfilerControl* profiler = nullptr;  // none by default
 };
 
 // One run. `domain_text` is the family's domain file.
