@@ -427,6 +427,36 @@ bool Codesignation::separate(VarId a, VarId b, ConstraintOwner owner) {
   return true;
 }
 
+std::vector<Codesignation::PostedConstraint> Codesignation::posted_by(ConstraintOwner owner) const {
+  std::vector<PostedConstraint> out;
+  if (owner == kNoOwner) return out;
+  for (const Constraint& constraint : constraints_)
+    if (constraint.owner == owner) out.push_back({constraint.a, constraint.b, constraint.equal});
+  return out;
+}
+
+bool Codesignation::held_at(VarId v, ObjectId object, ConstraintOwner except) const {
+  if (!valid(v) || object >= object_count_) return false;
+  if (v == object) return true;
+  // v's class without `except`'s constraints: what the others' equalities
+  // reach from v, a pass over them per step of the way (classes are
+  // shallow: a step's argument, a range's other end, an object).
+  std::vector<bool> reached(nodes_.size(), false);
+  reached[v] = true;
+  for (bool grew = true; grew;) {
+    grew = false;
+    for (const Constraint& constraint : constraints_) {
+      if (!constraint.equal || constraint.owner == except ||
+          reached[constraint.a] == reached[constraint.b])
+        continue;
+      reached[constraint.a] = reached[constraint.b] = true;
+      if (reached[object]) return true;
+      grew = true;
+    }
+  }
+  return false;
+}
+
 void Codesignation::withdraw(ConstraintOwner owner) {
   if (owner == kNoOwner) return;
   const std::size_t begin = withdrawn_.size();

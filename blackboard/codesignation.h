@@ -107,6 +107,20 @@ class Codesignation {
   // nothing when `owner` posted nothing (or is kNoOwner).
   void withdraw(ConstraintOwner owner);
 
+  // What `owner` has posted (codesignations and separations), in posting
+  // order; and whether `v` would still be bound to `object` if `except`'s
+  // constraints were withdrawn: the other owners' codesignations join v
+  // with the object's own node. Together they let a caller see that a
+  // withdrawal would change nothing, without making it (a withdrawal
+  // rebuilds every class).
+  struct PostedConstraint {
+    VarId a;
+    VarId b;
+    bool equal;
+  };
+  std::vector<PostedConstraint> posted_by(ConstraintOwner owner) const;
+  bool held_at(VarId v, ObjectId object, ConstraintOwner except) const;
+
   bool necessarily_codesignate(VarId a, VarId b) const;
   // True when codesignate(a, b) would succeed now.
   bool possibly_codesignate(VarId a, VarId b) const;

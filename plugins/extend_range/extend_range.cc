@@ -75,6 +75,46 @@ bool any_fact_possibly_matches(const bb::Plan& plan, const bb::Codesignation& bi
   return false;
 }
 
+// Whether taking `range` away and binding its consumer's literal to
+// `target` (a CWD fact's objects, or an executing step's effect) would
+// leave the bindings as they are. It would when the target's arguments and
+// the consumer's are at the same objects now, the target's held there by
+// constraints the range does not own (a fact's objects are constants;
+// execute binds a started step's arguments in the step's name), and every
+// constraint the range owns is an equality of a consumer argument with the
+// producer's that the producer also holds at that object without the range.
+// The two sets of constraints then imply each other, and the plan's
+// bindings answer for the copy that would have been made and rebuilt.
+bool rebinding_changes_nothing(const bb::Plan& plan, bb::RangeId range,
+                               std::span<const bb::VarId> target) {
+  const bb::Codesignation& bindings = plan.bindings();
+  const bb::PlanLiteral consumed = plan.consumed_literal(range);
+  const bb::PlanLiteral produced = plan.produced_literal(range);
+  const std::size_t arity = consumed.args.size();
+  if (target.size() != arity || produced.args.size() != arity) return false;
+  const bb::ConstraintOwner owner = bb::range_owner(range);
+  std::vector<bb::ObjectId> objects(arity);
+  for (std::size_t i = 0; i < arity; ++i) {
+    const std::optional<bb::ObjectId> object = bindings.value(target[i]);
+    if (!object || bindings.value(consumed.args[i]) != object ||
+        !bindings.held_at(target[i], *object, owner))
+      return false;
+    objects[i] = *object;
+  }
+  for (const bb::Codesignation::PostedConstraint& constraint : bindings.posted_by(owner)) {
+    if (!constraint.equal) return false;
+    bool held = false;
+    for (std::size_t i = 0; i < arity && !held; ++i) {
+      const bb::VarId mine = consumed.args[i], theirs = produced.args[i];
+      if ((constraint.a == mine && constraint.b == theirs) ||
+          (constraint.a == theirs && constraint.b == mine))
+        held = bindings.held_at(theirs, objects[i], owner);
+    }
+    if (!held) return false;
+  }
+  return true;
+}
+
 class ExtendRange final : public KnowledgeSource {
  public:
   explicit ExtendRange(const OptionValues& options)
@@ -287,11 +327,37 @@ class ExtendRange final : public KnowledgeSource {
         !clobbered_between(plan, plan.bindings(), bb::kBeginStep, consumer, literal);
     if (candidates.empty() && !closed_world_open) return {};
 
+    std::vector<Replacement> out;
+    // Where the new producer and the old one hold the objects by their own
+    // bindings, the withdrawal and rebinding would change nothing: answered
+    // on the plan's bindings, without the copy.
+    std::vector<Replacement> rest;
+    std::vector<bb::VarId> target;
+    for (const Replacement& candidate : candidates) {
+      target.clear();
+      if (candidate.producer == bb::kBeginStep) {
+        for (const bb::ObjectId object : plan.cwd_fact(candidate.effect).args)
+          target.push_back(object);  // an object's own node
+      } else {
+        const std::span<const bb::VarId> args =
+            plan.effects(candidate.producer)[candidate.effect].args;
+        target.assign(args.begin(), args.end());
+      }
+      if (rebinding_changes_nothing(plan, range, target)) {
+        if (!clobbered_between(plan, plan.bindings(), candidate.producer, consumer, literal))
+          out.push_back(candidate);
+      } else {
+        rest.push_back(candidate);
+      }
+    }
+    if (rest.empty() && !closed_world_open) {
+      std::sort(out.begin(), out.end());
+      return out;
+    }
     if (!scratch) scratch.emplace(plan.bindings());
     const std::size_t before_withdrawal = scratch->mark();
     scratch->withdraw(bb::range_owner(range));
-    std::vector<Replacement> out;
-    for (const Replacement& candidate : candidates) {
+    for (const Replacement& candidate : rest) {
       const std::size_t before_binding = scratch->mark();
       bool bound = true;
       for (std::size_t i = 0; bound && i < literal.args.size(); ++i)

@@ -31,6 +31,45 @@ TEST_F(CodesignationTest, ObjectsComeFirstAsConstants) {
   EXPECT_EQ(cd.value(x), std::nullopt);
 }
 
+// What a withdrawal would leave, asked without making it: x is bound to l1
+// through y by owner 1, y to l1 by owner 2, z to x by owner 3.
+TEST_F(CodesignationTest, HeldAtTellsWhatAWithdrawalWouldLeaveBound) {
+  const VarId x = cd.add_variable(World::of({w.location}));
+  const VarId y = cd.add_variable(World::of({w.location}));
+  const VarId z = cd.add_variable(World::of({w.location}));
+  ASSERT_TRUE(cd.codesignate(x, y, 1));
+  ASSERT_TRUE(cd.codesignate(y, w.l1, 2));
+  ASSERT_TRUE(cd.codesignate(z, x, 3));
+  ASSERT_TRUE(cd.separate(z, w.l2, 1));
+  EXPECT_TRUE(cd.held_at(w.l1, w.l1, 2));  // an object's own node
+  EXPECT_FALSE(cd.held_at(w.l2, w.l1, 2));
+  EXPECT_TRUE(cd.held_at(y, w.l1, 1));
+  EXPECT_FALSE(cd.held_at(y, w.l1, 2));
+  EXPECT_FALSE(cd.held_at(x, w.l1, 1));  // only owner 1 joins x to y
+  EXPECT_TRUE(cd.held_at(x, w.l1, 3));
+  EXPECT_TRUE(cd.held_at(z, w.l1, 8));  // three equalities away, none of owner 8
+  EXPECT_FALSE(cd.held_at(z, w.l1, 3));
+  EXPECT_FALSE(cd.held_at(z, w.l2, 7));  // another object
+  const std::vector<Codesignation::PostedConstraint> posted = cd.posted_by(1);
+  ASSERT_EQ(posted.size(), 2u);
+  EXPECT_EQ(posted[0].a, x);
+  EXPECT_EQ(posted[0].b, y);
+  EXPECT_TRUE(posted[0].equal);
+  EXPECT_EQ(posted[1].a, z);
+  EXPECT_FALSE(posted[1].equal);
+  EXPECT_TRUE(cd.posted_by(kNoOwner).empty());
+  // What it says is what the withdrawal does.
+  const std::size_t mark = cd.mark();
+  cd.withdraw(1);
+  EXPECT_EQ(cd.value(y), w.l1);
+  EXPECT_EQ(cd.value(x), std::nullopt);
+  EXPECT_EQ(cd.value(z), std::nullopt);
+  cd.undo_to(mark);
+  cd.withdraw(3);
+  EXPECT_EQ(cd.value(x), w.l1);
+  EXPECT_EQ(cd.value(z), std::nullopt);
+}
+
 TEST_F(CodesignationTest, TwoConstantsNeverCodesignate) {
   EXPECT_FALSE(cd.codesignate(w.l1, w.l2));
   EXPECT_FALSE(cd.possibly_codesignate(w.l1, w.l2));
