@@ -136,11 +136,19 @@ std::uint64_t FfHeuristic::relaxed_plan(std::span<const std::uint32_t> goal_fact
       if (cost(p) > 0 && fact_mark_[p] != plan_stamp_) stack_.push_back(p);
   }
   if (preferred) std::sort(preferred->begin(), preferred->end());
-  // A supporter of an action's precondition costs less than the action
-  // (unit costs: its precondition's cost is the supporter's plus one).
-  std::stable_sort(relaxed_actions_.begin(), relaxed_actions_.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return pre_sum_[a] < pre_sum_[b]; });
+  relaxed_actions_sorted_ = false;
   return length;
+}
+
+std::span<const std::uint32_t> FfHeuristic::relaxed_plan_actions() {
+  if (!relaxed_actions_sorted_) {
+    // A supporter of an action's precondition costs less than the action
+    // (unit costs: its precondition's cost is the supporter's plus one).
+    std::stable_sort(relaxed_actions_.begin(), relaxed_actions_.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return pre_sum_[a] < pre_sum_[b]; });
+    relaxed_actions_sorted_ = true;
+  }
+  return relaxed_actions_;
 }
 
 }  // namespace ipem::plugins::guides::ground

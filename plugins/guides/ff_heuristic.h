@@ -44,7 +44,9 @@ class FfHeuristic {
   // each one's relaxed preconditions come from the state or from actions
   // before it (ascending h_add of their preconditions). Empty after a dead
   // end or when the goals held.
-  std::span<const std::uint32_t> relaxed_plan_actions() const { return relaxed_actions_; }
+  // Sorted on first request, so that the searches, which never ask, pay
+  // nothing for it.
+  std::span<const std::uint32_t> relaxed_plan_actions();
 
  private:
   static constexpr std::uint64_t kCap = std::uint64_t{1} << 48;
@@ -74,6 +76,7 @@ class FfHeuristic {
   std::vector<Entry> heap_;  // a min-heap of (cost, fact), stale entries skipped
   std::vector<std::uint32_t> stack_;
   std::vector<std::uint32_t> relaxed_actions_;
+  bool relaxed_actions_sorted_ = false;
 };
 
 }  // namespace ipem::plugins::guides::ground

@@ -146,7 +146,7 @@ std::vector<SearchSpace::Estimate> SearchSpace::estimates(const ground::State& s
 }
 
 std::optional<std::vector<std::uint32_t>> SearchSpace::apply_relaxed_plan(
-    const ground::State& state, const ground::Goals& goals) const {
+    const ground::State& state, const ground::Goals& goals) {
   const std::span<const std::uint32_t> relaxed = heuristic_.relaxed_plan_actions();
   std::vector<std::uint32_t> pending(relaxed.begin(), relaxed.end());
   std::vector<std::uint32_t> actions;

@@ -92,7 +92,7 @@ class SearchSpace {
  private:
   // The last relaxed plan applied from `state` (estimates).
   std::optional<std::vector<std::uint32_t>> apply_relaxed_plan(const ground::State& state,
-                                                               const ground::Goals& goals) const;
+                                                               const ground::Goals& goals);
   SearchSpace(const blackboard::PlanningTask& task, ground::GroundTask ground,
               std::vector<blackboard::GroundAtom> built_from, std::vector<GroundGoal> goals,
               const LiftedGoal* lifted);
