@@ -19,3 +19,12 @@ target_link_libraries(repair_latency PRIVATE
   ipem_executive ipem_scheduler ipem_sim ipem_pddl ipem_plugins_guides ipem_plugins_common
   ipem_builtin_plugins)
 target_compile_definitions(repair_latency PRIVATE IPEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# What repair_latency says of a bad --profile-control: the reason and the
+# value or path, exit 2 for a malformed value, 1 for a path that is no FIFO.
+add_test(NAME RepairLatencyOptions.AProfileControlWithoutTwoFifosIsRefused
+  COMMAND bash -c "\"$0\" --profile-control nocomma > \"$1/pc1.out\" 2>&1; rc=$?; grep -q \"wants CONTROL,ACK (two FIFOs), not 'nocomma'\" \"$1/pc1.out\" && [ $rc -eq 2 ]"
+  $<TARGET_FILE:repair_latency> ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME RepairLatencyOptions.AProfileControlThatIsNoFifoIsNamed
+  COMMAND bash -c "touch \"$1/pc.txt\"; \"$0\" --profile-control \"$1/pc.txt,$1/pc.txt\" > \"$1/pc2.out\" 2>&1; rc=$?; grep -q \"control FIFO '$1/pc.txt' is not a FIFO\" \"$1/pc2.out\" && [ $rc -eq 1 ]"
+  $<TARGET_FILE:repair_latency> ${CMAKE_CURRENT_BINARY_DIR})

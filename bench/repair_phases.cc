@@ -25,8 +25,23 @@ namespace sch = scheduler;
 using Clock = std::chrono::steady_clock;
 using Seconds = std::chrono::duration<double>;
 
+namespace {
+
+// Checked before opening: opening a FIFO waits for its other end, and a
+// plain file would take the commands and never answer.
+const std::string& fifo(const std::string& path, const char* what) {
+  std::error_code error;
+  if (!std::filesystem::is_fifo(path, error))
+    throw std::runtime_error("--profile-control: the profiler's " + std::string(what) + " '" +
+                             path + "' is not a FIFO (make it with mkfifo, and start " +
+                             "repair_latency under the profiler that reads it)");
+  return path;
+}
+
+}  // namespace
+
 ProfilerControl::ProfilerControl(const std::string& control, const std::string& ack)
-    : control_(control), ack_(ack) {
+    : control_(fifo(control, "control FIFO")), ack_(fifo(ack, "acknowledgement FIFO")) {
   if (!control_)
     throw std::runtime_error("cannot open the profiler's control FIFO '" + control + "'");
   if (!ack_)

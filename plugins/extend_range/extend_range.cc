@@ -85,7 +85,10 @@ bool any_fact_possibly_matches(const bb::Plan& plan, const bb::Codesignation& bi
 // producer's that the producer also holds at that object without the range.
 // The two sets of constraints then imply each other, and the plan's
 // bindings answer for the copy that would have been made and rebuilt.
+// `owned`: the range's constraints (Codesignation::posted_by), read once
+// for all its candidates.
 bool rebinding_changes_nothing(const bb::Plan& plan, bb::RangeId range,
+                               std::span<const bb::Codesignation::PostedConstraint> owned,
                                std::span<const bb::VarId> target) {
   const bb::Codesignation& bindings = plan.bindings();
   const bb::PlanLiteral consumed = plan.consumed_literal(range);
@@ -101,7 +104,7 @@ bool rebinding_changes_nothing(const bb::Plan& plan, bb::RangeId range,
       return false;
     objects[i] = *object;
   }
-  for (const bb::Codesignation::PostedConstraint& constraint : bindings.posted_by(owner)) {
+  for (const bb::Codesignation::PostedConstraint& constraint : owned) {
     if (!constraint.equal) return false;
     bool held = false;
     for (std::size_t i = 0; i < arity && !held; ++i) {
@@ -333,6 +336,8 @@ class ExtendRange final : public KnowledgeSource {
     // on the plan's bindings, without the copy.
     std::vector<Replacement> rest;
     std::vector<bb::VarId> target;
+    const std::vector<bb::Codesignation::PostedConstraint> owned =
+        plan.bindings().posted_by(bb::range_owner(range));
     for (const Replacement& candidate : candidates) {
       target.clear();
       if (candidate.producer == bb::kBeginStep) {
@@ -343,7 +348,7 @@ class ExtendRange final : public KnowledgeSource {
             plan.effects(candidate.producer)[candidate.effect].args;
         target.assign(args.begin(), args.end());
       }
-      if (rebinding_changes_nothing(plan, range, target)) {
+      if (rebinding_changes_nothing(plan, range, owned, target)) {
         if (!clobbered_between(plan, plan.bindings(), candidate.producer, consumer, literal))
           out.push_back(candidate);
       } else {
