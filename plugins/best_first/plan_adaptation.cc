@@ -1,7 +1,9 @@
 #include "plugins/best_first/plan_adaptation.h"
 
 #include <algorithm>
+#include <numeric>
 #include <span>
+#include <tuple>
 #include <utility>
 
 #include "plugins/best_first/plan_replay.h"
@@ -18,8 +20,10 @@ namespace {
 // far the steps apply, and what could mend them where they stop.
 class Replay {
  public:
-  Replay(const guides::SearchSpace& space, replay::Grounding grounding, const gs::State& start)
-      : space_(space),
+  Replay(const bb::Plan& plan, const guides::SearchSpace& space, replay::Grounding grounding,
+         const gs::State& start)
+      : plan_(plan),
+        space_(space),
         task_(space.ground()),
         g_(std::move(grounding)),
         n_(g_.remaining.steps.size()),
@@ -78,14 +82,29 @@ class Replay {
   // begin < k puts the bridge in earlier (the steps from there on replayed
   // after it), end > k drops steps the bridge makes unnecessary; first the
   // largest window the world has closed already (an empty bridge).
-  std::vector<Window> windows(guides::SearchSpace& space, std::size_t extra) const {
+  // `good`, in and out: the cost of the cheapest sequence whose bridge is
+  // known without a search (empty, or a relaxed plan that applies). A
+  // window before k has a bridge of one step at least (the steps from its
+  // begin on would apply otherwise, and the replay would not have failed
+  // at k), so one that could cost no less than `good` minus one is not
+  // estimated: every begin is an exploration of its own, half a
+  // millisecond at 50 blocks.
+  // `before_failure`: the windows that begin before k, else those that
+  // begin at k (asked first, for every replay: they bound the others).
+  std::vector<Window> windows(guides::SearchSpace& space, std::size_t extra, bool before_failure,
+                              std::optional<std::size_t>& good) const {
     std::vector<Window> out;
     const std::size_t k = failure_, first = g_.remaining.executing;
-    for (std::size_t end = n_ + 1; end-- > k + 1;)
-      if (need_.satisfied(end, before_.back())) {
-        out.push_back({k, end, 0, cost(k, end, 0), std::vector<std::uint32_t>{}});
-        break;
-      }
+    const auto found = [&](std::size_t cost) {
+      if (!good || cost < *good) good = cost;
+    };
+    if (!before_failure)
+      for (std::size_t end = n_ + 1; end-- > k + 1;)
+        if (need_.satisfied(end, before_.back())) {
+          out.push_back({k, end, 0, cost(k, end, 0), std::vector<std::uint32_t>{}});
+          found(out.back().cost);
+          break;
+        }
     // The windows from one state, estimated in one exploration.
     std::vector<std::size_t> ends;
     std::vector<gs::Goals> goals;
@@ -106,18 +125,32 @@ class Replay {
         if (estimates[i].h == gs::FfHeuristic::kInfinite) continue;
         const auto h = static_cast<std::size_t>(estimates[i].h);
         out.push_back({begin, ends[i], h, cost(begin, ends[i], h), std::move(estimates[i].bridge)});
+        if (out.back().relaxed) found(cost(begin, ends[i], out.back().relaxed->size()));
       }
     };
-    for (std::size_t begin = k - std::min(k - first, extra); begin < k; ++begin) add(begin, begin);
-    add(k, std::min(n_, k + extra));
+    const auto worth_estimating = [&](std::size_t begin) {
+      return !good || *good > cost(begin, begin, 1) + 1;
+    };
+    if (!before_failure) {
+      add(k, std::min(n_, k + extra));
+      return out;
+    }
+    // And at the front, whatever k: a bridge that puts back what the whole
+    // rest relies on. Where a third party moved an object that a step far
+    // down the plan needs where it was, moving it back first is one step,
+    // while a bridge near that step has to work around everything the
+    // steps before it have built by then.
+    const std::size_t nearest = k - std::min(k - first, extra);
+    if (nearest > first && worth_estimating(first)) add(first, first);
+    for (std::size_t begin = nearest; begin < k; ++begin)
+      if (worth_estimating(begin)) add(begin, begin);
     return out;
   }
 
-  std::optional<std::vector<std::uint32_t>> bridge(
-      guides::SearchSpace& space, const Window& w,
-      const guides::ForwardSearchLimits& limits) const {
+  guides::SearchSpace::Bridge bridge(guides::SearchSpace& space, const Window& w,
+                                     const guides::ForwardSearchLimits& limits) const {
     if (w.h == 0 && need_.satisfied(w.end, state_before(w.begin)))
-      return std::vector<std::uint32_t>{};
+      return {std::vector<std::uint32_t>{}, false};
     return space.bridge(state_before(w.begin), need_.goals(task_, w.end), limits);
   }
   std::size_t cost(std::size_t begin, std::size_t end, std::size_t bridge) const {
@@ -146,7 +179,7 @@ class Replay {
       // Towards END's goals as the plan binds them, which for a goal with
       // variables need not be the instance the space's own goal would pick.
       const std::optional<std::vector<std::uint32_t>> actions =
-          space.bridge(state, g_.end_goals, limits);
+          space.bridge(state, g_.end_goals, limits).actions;
       if (!actions) return std::nullopt;
       for (const std::uint32_t a : *actions) rest.push_back(space.step(a));
     }
@@ -207,13 +240,27 @@ class Replay {
     // A bridge step that is a step the sequence leaves out, the same action
     // on the same objects (a load the bridge does again after a detour),
     // keeps that plan step rather than a new one: the partial plan then
-    // moves it instead of excising it and adding its twin.
+    // moves it instead of excising it and adding its twin. Only where the
+    // plan's orders let it stand there, though (no step before it in the
+    // sequence necessarily after it, none after it necessarily before):
+    // no partial plan follows a sequence its orders contradict, and the
+    // repair would search without a guide (bench/run_repair_bench.sh, one
+    // arm at 20 blocks: a block moved onto the one a step was to pick up
+    // became 759 cycles and a fresh start).
     std::vector<bool> reused(n_, false);
     const auto left_out = [&](std::size_t i) { return i < begin ? dropped_[i] : i < end; };
+    const auto fits_here = [&](bb::StepId step) {
+      for (const bb::StepId before : out.plan_steps)
+        if (before != bb::kNoStep && plan_.necessarily_before(step, before)) return false;
+      for (std::size_t j = end; j < n_; ++j)
+        if (plan_.necessarily_before(g_.remaining.steps[j], step)) return false;
+      return true;
+    };
     for (GroundStep& step : bridge) {
       bb::StepId plan_step = bb::kNoStep;
       for (std::size_t i = first(); i < n_ && plan_step == bb::kNoStep; ++i)
-        if (left_out(i) && !reused[i] && g_.remaining.ground[i] == step) {
+        if (left_out(i) && !reused[i] && g_.remaining.ground[i] == step &&
+            fits_here(g_.remaining.steps[i])) {
           reused[i] = true;
           plan_step = g_.remaining.steps[i];
         }
@@ -228,6 +275,7 @@ class Replay {
   }
   std::size_t first() const { return g_.remaining.executing; }
 
+  const bb::Plan& plan_;
   const guides::SearchSpace& space_;
   const gs::GroundTask& task_;
   replay::Grounding g_;
@@ -292,7 +340,7 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
     // Where the world moved nothing the steps name, both come out alike:
     // one replay of them is enough.
     if (grounding && !(replays.size() == 1 && replays[0].same_grounding(*grounding)))
-      replays.emplace_back(space, std::move(*grounding), start);
+      replays.emplace_back(plan, space, std::move(*grounding), start);
   }
   for (const Replay& r : replays)
     if (r.complete()) return r.as_is();
@@ -304,14 +352,23 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
     Replay::Window window;
   };
   std::vector<Candidate> candidates;
-  for (std::size_t r = 0; r < replays.size(); ++r)
-    for (const Replay::Window& w : replays[r].windows(space, limits.extra_windows))
-      candidates.push_back({r, w});
-  std::stable_sort(
-      candidates.begin(), candidates.end(),
-      [](const Candidate& a, const Candidate& b) { return a.window.cost < b.window.cost; });
+  std::optional<std::size_t> good;
+  for (const bool before_failure : {false, true})
+    for (std::size_t r = 0; r < replays.size(); ++r)
+      for (Replay::Window& w :
+           replays[r].windows(space, limits.extra_windows, before_failure, good))
+        candidates.push_back({r, std::move(w)});
+  // Among equal costs: the plan's own grounding last, a window the world
+  // closed first, then the earliest.
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    const auto key = [](const Candidate& c) {
+      return std::make_tuple(c.window.cost, c.replay, c.window.h != 0, c.window.begin,
+                             c.window.end);
+    };
+    return key(a) < key(b);
+  });
   std::optional<AdaptedSequence> best;
-  std::size_t best_cost = 0, searches = 0, searches_since_found = 0;
+  std::size_t best_cost = 0;
   const auto consider = [&](const Candidate& candidate, const std::vector<std::uint32_t>& bridge) {
     const Replay& r = replays[candidate.replay];
     const std::size_t cost = r.cost(candidate.window.begin, candidate.window.end, bridge.size());
@@ -330,29 +387,58 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
     if (best && best_cost <= candidate.window.cost + 1) break;
     if (candidate.window.relaxed) consider(candidate, *candidate.window.relaxed);
   }
-  for (const Candidate& candidate : candidates) {
-    // The estimates are the FF heuristic's, which is off by a step or two
-    // either way: a bridge within one step of the next estimate is as good
-    // as that window promises, and two more windows after the first bridge
-    // found are all that is worth their searches.
-    if (best && (best_cost <= candidate.window.cost + 1 || searches_since_found >= 2)) break;
-    if (searches++ > 2 * limits.extra_windows) break;
-    searches_since_found += best.has_value();
-    // A bridge is short; a search that runs long is after goals the state
-    // cannot reach (the weakest precondition of a suffix may hold atoms no
-    // state holds together), so its budget grows with the estimate only.
-    guides::ForwardSearchLimits bridge_limits = limits.replan;
-    const std::size_t scale = (candidate.window.h + 1) * (candidate.window.h + 1);
-    bridge_limits.max_expansions = std::min(limits.bridge_expansions, 16 * scale + 16);
-    // The first bridge found, shortened by action elimination, is kept:
-    // improvement passes cost more than the cycles of the step or two they
-    // may save (bench/run_repair_bench.sh, one arm: the repair of a block
-    // moved at 50 blocks took fewer cycles and less time without them).
-    bridge_limits.improvement_expansions = 0;
-    const Replay& r = replays[candidate.replay];
-    if (const std::optional<std::vector<std::uint32_t>> bridge =
-            r.bridge(space, candidate.window, bridge_limits))
-      consider(candidate, *bridge);
+  // The searches go in rounds of growing budgets, every window in each: a
+  // window whose estimate is low may have no short bridge at all (h_FF
+  // ignores deletes, and the weakest precondition of a suffix keeps atoms
+  // that every bridge step would delete), and its search then runs to its
+  // budget, tens of milliseconds at 20 blocks, while a window behind it
+  // would have had its bridge in a few expansions (bench/run_repair_bench.sh,
+  // places, a block moved at 20 blocks). The first round, whose budgets
+  // are a sixteenth (16 states at least: a lazy search takes the helpful
+  // successors one by one, a dozen for a block with a dozen free places to
+  // go), takes the windows by estimate (a search's budget grows with it),
+  // the cheapest sequence first among equal ones; the later ones by the
+  // sequence's cost. A later round searches again only the windows that
+  // could still beat the best bridge found.
+  std::vector<std::size_t> by_estimate(candidates.size());
+  std::iota(by_estimate.begin(), by_estimate.end(), std::size_t{0});
+  std::stable_sort(by_estimate.begin(), by_estimate.end(), [&](std::size_t a, std::size_t b) {
+    return candidates[a].window.h < candidates[b].window.h;
+  });
+  std::vector<std::size_t> by_cost(candidates.size());
+  std::iota(by_cost.begin(), by_cost.end(), std::size_t{0});
+  std::vector<bool> settled(candidates.size(), false);  // bridged, or none at all
+  for (const std::size_t share : {16U, 4U, 1U}) {
+    std::size_t searches = 0, searches_since_found = 0;
+    for (const std::size_t c : share == 16 ? by_estimate : by_cost) {
+      const Candidate& candidate = candidates[c];
+      // The estimates are the FF heuristic's, which is off by a step or two
+      // either way: a bridge within one step of the next estimate is as
+      // good as that window promises, and two more windows after the first
+      // bridge found are all that is worth their searches.
+      if (best && searches_since_found >= 2) break;
+      if (settled[c] || (best && best_cost <= candidate.window.cost + 1)) continue;
+      if (searches++ > 2 * limits.extra_windows) break;
+      searches_since_found += best.has_value();
+      // A bridge is short; a search that runs long is after goals the state
+      // cannot reach (the weakest precondition of a suffix may hold atoms
+      // no state holds together), so its budget grows with the estimate
+      // only.
+      guides::ForwardSearchLimits bridge_limits = limits.replan;
+      const std::size_t scale = (candidate.window.h + 1) * (candidate.window.h + 1);
+      const std::size_t budget = std::min(limits.bridge_expansions, 16 * scale + 16);
+      bridge_limits.max_expansions = std::min(budget, std::max<std::size_t>(budget / share, 16));
+      // The first bridge found, shortened by action elimination, is kept:
+      // improvement passes cost more than the cycles of the step or two
+      // they may save (bench/run_repair_bench.sh, one arm: the repair of a
+      // block moved at 50 blocks took fewer cycles and less time without
+      // them).
+      bridge_limits.improvement_expansions = 0;
+      const guides::SearchSpace::Bridge found =
+          replays[candidate.replay].bridge(space, candidate.window, bridge_limits);
+      if (found.actions) consider(candidate, *found.actions);
+      settled[c] = found.actions.has_value() || found.exhausted;
+    }
   }
   if (best) return best;
 

@@ -16,11 +16,14 @@
 //     short bridge from the state reached so far into the weakest
 //     precondition of the suffix from j (regressed through the suffix, so
 //     the suffix then applies as it is). Windows with an empty bridge (the
-//     world made steps k..j-1 unnecessary) cost nothing; otherwise a
-//     bounded greedy search on h_FF looks for the bridge, for j = k first,
-//     then a few larger windows that could still be cheaper, and finally
-//     j = the end (the rest planned again after the steps that still
-//     apply). The cheapest bridge plus suffix wins. When no window works,
+//     world made steps k..j-1 unnecessary) cost nothing; so does a window
+//     whose relaxed plan applies as it is; otherwise a bounded greedy
+//     search on h_FF looks for the bridge, in rounds of growing budgets
+//     over the windows (the bridge starting at k, a few before it, and one
+//     at the front that puts back what the whole rest relies on: a moved
+//     object moved back), and finally j = the end (the rest planned again
+//     after the steps that still apply). The cheapest bridge plus suffix
+//     wins. When no window works,
 //     a plan searched afresh from what the executing steps will leave
 //     takes its place, and the steps to come that agree with it (the same
 //     ground action, in the same order) are kept.

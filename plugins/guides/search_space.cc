@@ -106,12 +106,12 @@ ForwardSearchResult SearchSpace::plan(const ground::State& start,
   return result;
 }
 
-std::optional<std::vector<std::uint32_t>> SearchSpace::bridge(const ground::State& start,
-                                                              const ground::Goals& goals,
-                                                              const ForwardSearchLimits& limits) {
+SearchSpace::Bridge SearchSpace::bridge(const ground::State& start, const ground::Goals& goals,
+                                        const ForwardSearchLimits& limits) {
   ground::Pass found = ground::plan_with_improvements(ground_, heuristic_, start, goals, limits);
-  if (found.outcome != ForwardSearchResult::Outcome::kFound) return std::nullopt;
-  return std::move(found.actions);
+  if (found.outcome != ForwardSearchResult::Outcome::kFound)
+    return {std::nullopt, found.outcome == ForwardSearchResult::Outcome::kExhausted};
+  return {std::move(found.actions), false};
 }
 
 SearchSpace::Estimate SearchSpace::estimate(const ground::State& state,

@@ -68,10 +68,15 @@ class SearchSpace {
   ForwardSearchResult plan(const ground::State& start, const ForwardSearchLimits& limits);
   // A short sequence from `start` to `goals` (greedy search on h_FF with
   // helpful actions, then improvement passes within
-  // limits.improvement_expansions), or nullopt within `limits`.
-  std::optional<std::vector<std::uint32_t>> bridge(const ground::State& start,
-                                                   const ground::Goals& goals,
-                                                   const ForwardSearchLimits& limits);
+  // limits.improvement_expansions), or none within `limits`; `exhausted`
+  // when the search saw every state it could reach (a larger budget would
+  // find none either).
+  struct Bridge {
+    std::optional<std::vector<std::uint32_t>> actions;
+    bool exhausted = false;
+  };
+  Bridge bridge(const ground::State& start, const ground::Goals& goals,
+                const ForwardSearchLimits& limits);
   // h_FF of `state` towards `goals` (FfHeuristic::kInfinite when
   // unreachable) and, when finite, its relaxed plan applied as it is
   // (YAHSP's lookahead, Vidal 2004): the actions in their relaxed order,

@@ -294,6 +294,60 @@ TEST_F(AdaptArm, ARestPlannedAgainKeepsTheOldStepsItRedoes) {
   EXPECT_EQ(adapted->steps.size(), 4u);
 }
 
+// Indexed places: a tower a-b-c-d-e-f built after g goes onto h, then i
+// onto the free place q. A third party moves h onto q: the last step fails,
+// six steps in. Near it, q is freed only by taking g off h, moving h and
+// putting g back (three steps); at the front, before g goes onto h, moving
+// h off q again is one.
+TEST(AdaptPlaces, AnObjectMovedUnderAStepFarDownThePlanIsMovedBackFirst) {
+  const bb::PlanningTask task = read_text(
+      R"((define (domain blocks)
+           (:requirements :strips :typing :negative-preconditions :equality)
+           (:types block location - place)
+           (:predicates (on ?b - block ?p - place) (clear ?p - place))
+           (:action move
+             :parameters (?b - block ?from - place ?to - place)
+             :precondition (and (on ?b ?from) (clear ?b) (clear ?to)
+                                (not (= ?b ?to)) (not (= ?from ?to)))
+             :effect (and (on ?b ?to) (clear ?from) (not (on ?b ?from)) (not (clear ?to))))))",
+      R"((define (problem far-down) (:domain blocks)
+           (:objects a b c d e f g h i - block p1 p2 p3 p4 p5 p6 p7 p8 p9 q z - location)
+           (:init (on a p1) (on b p2) (on c p3) (on d p4) (on e p5) (on f p6) (on g p7)
+                  (on h p8) (on i p9) (clear a) (clear b) (clear c) (clear d) (clear e)
+                  (clear f) (clear g) (clear h) (clear i) (clear q) (clear z))
+           (:goal (and (on g h) (on b a) (on c b) (on d c) (on e d) (on f e) (on i q)))))");
+  bb::Plan plan(task);
+  const std::vector<bb::StepId> steps = {
+      add_move(plan, "g", "p7", "h"), add_move(plan, "b", "p2", "a"),
+      add_move(plan, "c", "p3", "b"), add_move(plan, "d", "p4", "c"),
+      add_move(plan, "e", "p5", "d"), add_move(plan, "f", "p6", "e"),
+      add_move(plan, "i", "p9", "q")};
+  for (std::size_t i = 1; i < steps.size(); ++i)
+    ASSERT_TRUE(plan.add_order(steps[i - 1], steps[i]));
+  world_removes(plan, "on", {"h", "p8"});
+  world_removes(plan, "clear", {"q"});
+  world_adds(plan, "on", {"h", "q"});
+  world_adds(plan, "clear", {"p8"});
+
+  const std::vector<bb::GroundAtom> cwd = best_first::atoms_to_expect(plan);
+  const std::unique_ptr<guides::SearchSpace> space =
+      guides::SearchSpace::build(task, cwd, *best_first::ground_goals(plan));
+  ASSERT_TRUE(space);
+  const std::optional<AdaptedSequence> adapted =
+      best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{});
+  ASSERT_TRUE(adapted);
+  EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kBridged);
+  EXPECT_EQ(adapted->bridge_length, 1u);
+  ASSERT_EQ(adapted->steps.size(), steps.size() + 1);
+  EXPECT_EQ(adapted->steps[0].action, action(task, "move"));
+  EXPECT_EQ(adapted->steps[0].binding[0], object(task, "h"));
+  EXPECT_EQ(adapted->steps[0].binding[1], object(task, "q"));
+  std::vector<bb::StepId> expected_steps = {bb::kNoStep};
+  expected_steps.insert(expected_steps.end(), steps.begin(), steps.end());
+  EXPECT_EQ(adapted->plan_steps, expected_steps);
+  EXPECT_TRUE(adapted->dropped.empty());
+}
+
 TEST(AdaptHierarchical, AnHtnPlanIsNotAdapted) {
   const bb::PlanningTask task =
       read_example("transport/domain.hddl", "transport/two-packages.hddl");
