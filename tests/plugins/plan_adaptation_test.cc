@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+#include <string>
+
 #include "plugins/best_first/plan_guide.h"
 #include "plugins/guides/ground_search.h"
 #include "tests/plugins/execution_test_support.h"
@@ -346,6 +350,56 @@ TEST(AdaptPlaces, AnObjectMovedUnderAStepFarDownThePlanIsMovedBackFirst) {
   expected_steps.insert(expected_steps.end(), steps.begin(), steps.end());
   EXPECT_EQ(adapted->plan_steps, expected_steps);
   EXPECT_TRUE(adapted->dropped.empty());
+}
+
+// One arm: b onto c, then a onto d, in that order. A third party puts a on
+// b. The cheapest sequence does a first: unstack a b, stack a d, pick-up b,
+// stack b c, four steps where the old ones were, three of them the plan's
+// own actions. The plan orders pick-up b before stack a d, though, so a
+// sequence that keeps both plan steps in the new order is one no partial
+// plan can follow: a step the bridge does again keeps its plan step only
+// where the plan's orders let it stand.
+TEST(AdaptArmOrders, ABridgeKeepsAPlanStepOnlyWhereItsOrdersAllow) {
+  std::ifstream domain_file(example("blocks-arm/domain.pddl"));
+  const std::string domain((std::istreambuf_iterator<char>(domain_file)),
+                           std::istreambuf_iterator<char>());
+  const bb::PlanningTask task = read_text(domain, R"((define (problem a-first) (:domain blocks-arm)
+    (:objects a b c d - block)
+    (:init (on-table a) (on-table b) (on-table c) (on-table d)
+           (clear a) (clear b) (clear c) (clear d) (arm-empty))
+    (:goal (and (on b c) (on a d)))))");
+  bb::Plan plan(task);
+  const auto add = [&](const std::string& name, const std::vector<std::string>& args) {
+    std::vector<bb::VarId> vars;
+    for (const std::string& arg : args) vars.push_back(object(task, arg));
+    const std::optional<bb::StepId> step = plan.add_primitive_step(action(task, name), vars);
+    EXPECT_TRUE(step) << name;
+    return step.value_or(bb::kNoStep);
+  };
+  const std::vector<bb::StepId> steps = {add("pick-up", {"b"}), add("stack", {"b", "c"}),
+                                         add("pick-up", {"a"}), add("stack", {"a", "d"})};
+  for (std::size_t i = 1; i < steps.size(); ++i)
+    ASSERT_TRUE(plan.add_order(steps[i - 1], steps[i]));
+  world_removes(plan, "on-table", {"a"});
+  world_removes(plan, "clear", {"b"});
+  world_adds(plan, "on", {"a", "b"});
+
+  const std::unique_ptr<guides::SearchSpace> space = guides::SearchSpace::build(
+      task, best_first::atoms_to_expect(plan), *best_first::ground_goals(plan));
+  ASSERT_TRUE(space);
+  const std::optional<AdaptedSequence> adapted =
+      best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{});
+  ASSERT_TRUE(adapted);
+  // Whatever it keeps, the kept steps stand in an order the plan allows.
+  for (std::size_t i = 0; i < adapted->plan_steps.size(); ++i) {
+    for (std::size_t j = i + 1; j < adapted->plan_steps.size(); ++j) {
+      const bb::StepId earlier = adapted->plan_steps[i], later = adapted->plan_steps[j];
+      if (earlier == bb::kNoStep || later == bb::kNoStep) continue;
+      EXPECT_FALSE(plan.necessarily_before(later, earlier))
+          << "s" << later << " is ordered before s" << earlier;
+    }
+  }
+  EXPECT_TRUE(PlanGuide(plan, *adapted).match(plan).follows);
 }
 
 TEST(AdaptHierarchical, AnHtnPlanIsNotAdapted) {
