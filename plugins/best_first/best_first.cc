@@ -13,6 +13,7 @@
 #include "plugins/best_first/plan_guide.h"
 #include "plugins/common/builtin_flaws.h"
 #include "plugins/common/literal_match.h"
+#include "plugins/common/threats.h"
 #include "plugins/heuristics/heuristics.h"
 #include "plugins/heuristics/relaxed_plan.h"
 
@@ -44,19 +45,23 @@ int class_order(std::string_view flaw_class) {
 // but held tasks, so that the plan it belongs to is complete.
 // A range the world's change put in question (contested-range) is
 // revisited once the planning it may still need is done, so that a range
-// whose consumer is about to be supported afresh is not questioned first.
+// whose consumer is about to be supported afresh is not questioned first;
+// among those, one whose producer lost its support before one that is
+// threatened (BestFirst::contested_tier).
 int class_tier(std::string_view flaw_class) {
   if (flaw_class == knowledge_sources::kUnsupportedRange ||
       flaw_class == knowledge_sources::kUnextendedRange ||
       flaw_class == knowledge_sources::kTimedOutAction)
     return 0;
   if (flaw_class == knowledge_sources::kContestedRange) return 2;
-  if (flaw_class == knowledge_sources::kRedundantAction) return 3;
-  if (flaw_class == knowledge_sources::kUnexecutedAction) return 5;
+  if (flaw_class == knowledge_sources::kRedundantAction) return 4;
+  if (flaw_class == knowledge_sources::kUnexecutedAction) return 6;
   return 1;
 }
+// Contested ranges that are threatened (BestFirst::contested_tier).
+constexpr int kThreatenedTier = 3;
 // Planning work deferred behind the excisions (see BestFirst::tier_of).
-constexpr int kDeferredTier = 4;
+constexpr int kDeferredTier = 5;
 
 class BestFirst final : public ks::Strategy {
  public:
@@ -259,6 +264,7 @@ class BestFirst final : public ks::Strategy {
   // world, and this work needs no news from it.
   int tier_of(const bb::Plan& plan, const ks::AgendaEntry& task) const {
     const int tier = class_tier(task.flaw_class());
+    if (tier == 2) return contested_tier(plan, task);
     if (tier != 1) return tier;
     const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
     const bool adapted = guide != nullptr && guide->adapted();
@@ -276,6 +282,29 @@ class BestFirst final : public ks::Strategy {
         (task.fix_count() == 0 || (guide != nullptr && !guide->old_range_agrees(plan, range))))
       return kDeferredTier;
     return tier;
+  }
+
+  // A range whose producer lost its support comes first: taking it back
+  // and supporting its consumer afresh binds again what the world's change
+  // left open (an excised range held the objects of its consumer and of
+  // the steps that share them), and steps with open arguments are what
+  // may clobber the threatened ones, each kept one cycle at a time
+  // otherwise (bench/run_repair_bench.sh, places at 20 blocks: a third
+  // party doing a step's move for it left about twenty such ranges, most
+  // of the repair's cycles). A range contested only because a step the
+  // adapted guide drops may clobber it waits behind that step's
+  // excision, which ends the dispute.
+  int contested_tier(const bb::Plan& plan, const ks::AgendaEntry& task) const {
+    constexpr int kProducerLostTier = 2;
+    if (!common::contested_by_a_threat(task.flaw())) return kProducerLostTier;
+    const PlanGuide* guide = use_guide_ ? guides_.guide(plan) : nullptr;
+    if (guide == nullptr || !guide->adapted() || guide->dropped().empty()) return kThreatenedTier;
+    const bb::RangeId range = common::contested_range(task.flaw());
+    if (!plan.range_alive(range) ||
+        common::range_threatened(plan, range, common::ThreatCodesignation::kPossible,
+                                 guide->dropped()))
+      return kThreatenedTier;
+    return kDeferredTier;
   }
 
   static guides::ForwardSearchLimits guide_limits(const ks::OptionValues& options) {

@@ -45,6 +45,12 @@
 //                             decomposition graph; infinite: dead end).
 //   unresolved conflict       0; any other class 1.
 //
+// Order of work, before flaw selection: what the world did (unsupported
+// and unextended ranges, timed-out actions); planning; contested ranges
+// whose producer lost its support, then threatened ones; redundant steps;
+// planning work the adapted guide puts behind an excision (a step it drops
+// and what only that step threatens); execution last.
+//
 // Flaw selection (`flaw-selection`):
 //   lcfr   least-cost flaw repair: the task with the fewest fixes first
 //          (a flaw with none is a dead end found at once, one with one fix

@@ -79,6 +79,8 @@ class PlanGuide {
   bool drops(blackboard::StepId step) const {
     return std::binary_search(dropped_.begin(), dropped_.end(), step);
   }
+  // Those steps, ascending (empty for other guides).
+  std::span<const blackboard::StepId> dropped() const { return dropped_; }
   // Adapted guides: whether a range made before the world changed links
   // what the guide links (its producer is the guide's achiever of the
   // consumer's precondition). Such a range joins steps that existed before

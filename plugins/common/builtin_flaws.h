@@ -22,6 +22,14 @@ inline blackboard::StepId conflict_clobberer(const knowledge_sources::Flaw& flaw
   return flaw.key[0];
 }
 
+// retract-range's flaw (plugins/retract_range/retract_range.h): key
+// {consumer, precondition, range, reason}; reason 0 when the range is
+// threatened (1: its producer lost its support).
+inline blackboard::RangeId contested_range(const knowledge_sources::Flaw& flaw) {
+  return flaw.key[2];
+}
+inline bool contested_by_a_threat(const knowledge_sources::Flaw& flaw) { return flaw.key[3] == 0; }
+
 // reduce's fixes (plugins/reduce/reduce.h): prior and parallel link the
 // precondition to an existing step (data {producer, effect}; BEGIN's effect
 // is a CWD slot), new to a step it adds (data {action, effect}).

@@ -1,5 +1,6 @@
 #include "plugins/common/threats.h"
 
+#include <algorithm>
 #include <bit>
 
 #include "plugins/common/literal_match.h"
@@ -39,7 +40,8 @@ bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect,
          plan.possibly_before(clobberer, protection.consumer);
 }
 
-bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode) {
+bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode,
+                      std::span<const bb::StepId> ignoring) {
   if (!plan.range_alive(range)) return false;
   const bb::Range& protection = plan.range(range);
   const bb::PlanLiteral literal = plan.consumed_literal(range);
@@ -50,7 +52,8 @@ bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignati
     for (std::uint64_t window = ~(before[w] | after[w]); window != 0; window &= window - 1) {
       const auto step = static_cast<bb::StepId>(w * 64 + std::countr_zero(window));
       if (step >= steps) break;
-      if (step == protection.producer || step == protection.consumer || !can_clobber(plan, step))
+      if (step == protection.producer || step == protection.consumer || !can_clobber(plan, step) ||
+          std::binary_search(ignoring.begin(), ignoring.end(), step))
         continue;
       for (const bb::PlanLiteral& effect : plan.effects(step))
         if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;

@@ -59,9 +59,10 @@ bool threatens(const blackboard::Plan& plan, blackboard::StepId clobberer, std::
 // Whether some step threatens live range `range`: threatens() for every
 // step, but only over the steps that may fall between the producer and the
 // consumer (the complement of the producer's predecessors and the consumer's
-// successors, a word at a time), with no index to build.
+// successors, a word at a time), with no index to build. Steps in
+// `ignoring` (ascending) do not count.
 bool range_threatened(const blackboard::Plan& plan, blackboard::RangeId range,
-                      ThreatCodesignation mode);
+                      ThreatCodesignation mode, std::span<const blackboard::StepId> ignoring = {});
 
 // Whether `step` takes part in some threat: as the clobberer, or as the
 // producer or consumer of the threatened range.

@@ -8,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "knowledge_sources/flaw_classes.h"
+#include "knowledge_sources/options.h"
+#include "knowledge_sources/strategy.h"
+#include "plugins/best_first/best_first.h"
 #include "tests/plugins/execution_test_support.h"
 
 namespace ipem::plugins::testing {
@@ -187,6 +190,32 @@ TEST_F(RetractRangeArm, NecessaryCodesignationIgnoresPossibleClobbers) {
   EXPECT_TRUE(contains(detect_all(*retract_, plan_), contested(pick_, 2, 2, kThreatened)));
   const auto possible = make_retract_range({"codesignation=possible"});
   EXPECT_TRUE(contains(detect_all(*possible, plan_), contested(pick_, 2, 2, kThreatened)));
+}
+
+// The default strategy's order among contested ranges: one whose producer
+// lost its support before one that is threatened. Retracting the first and
+// supporting its consumer afresh binds again what the world's change left
+// open, and steps with open arguments are what threaten the others.
+TEST_F(RetractRangeArm, BestFirstTakesALostProducerBeforeAThreat) {
+  const ks::StrategyInfo info = best_first::best_first_info();
+  const std::vector<std::string> settings = {"guide=none"};
+  const std::unique_ptr<ks::Strategy> strategy =
+      best_first::best_first_factory()(ks::OptionValues::parse(info.name, info.options, settings));
+  const std::vector<ks::Fix> two = {ks::Fix{kKeep, {3}, true, 0}, ks::Fix{kRetract, {3}, true, 1}};
+  // Anchored so that the newest-first tie-break alone would say otherwise.
+  const ks::FixedAgendaEntry lost{contested(pick_, 2, 2, kProducerUnsupported),
+                                  std::string(knowledge_sources::kContestedRange), two};
+  const ks::FixedAgendaEntry threatened{contested(stack_, 0, 3, kThreatened),
+                                        std::string(knowledge_sources::kContestedRange), two};
+  EXPECT_TRUE(strategy->prefer(plan_, lost, threatened));
+  EXPECT_FALSE(strategy->prefer(plan_, threatened, lost));
+  // Both after planning work, both before excising a redundant step.
+  const ks::FixedAgendaEntry open{ks::Flaw{0, {stack_, 1}},
+                                  std::string(knowledge_sources::kUnsupportedPrecondition), two};
+  const ks::FixedAgendaEntry redundant{
+      ks::Flaw{0, {stack_}}, std::string(knowledge_sources::kRedundantAction), {two[0]}};
+  EXPECT_TRUE(strategy->prefer(plan_, open, lost));
+  EXPECT_TRUE(strategy->prefer(plan_, threatened, redundant));
 }
 
 }  // namespace
