@@ -394,12 +394,13 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
   // budget, tens of milliseconds at 20 blocks, while a window behind it
   // would have had its bridge in a few expansions (bench/run_repair_bench.sh,
   // places, a block moved at 20 blocks). The first round, whose budgets
-  // are a sixteenth (16 states at least: a lazy search takes the helpful
+  // are a quarter (16 states at least: a lazy search takes the helpful
   // successors one by one, a dozen for a block with a dozen free places to
   // go), takes the windows by estimate (a search's budget grows with it),
-  // the cheapest sequence first among equal ones; the later ones by the
-  // sequence's cost. A later round searches again only the windows that
-  // could still beat the best bridge found.
+  // the cheapest sequence first among equal ones; the second, with the
+  // whole budgets, by the sequence's cost, and only the windows that could
+  // still beat the best bridge found. (A sixteenth first cost more than it
+  // saved: depot's detours of six steps and more need more than that.)
   std::vector<std::size_t> by_estimate(candidates.size());
   std::iota(by_estimate.begin(), by_estimate.end(), std::size_t{0});
   std::stable_sort(by_estimate.begin(), by_estimate.end(), [&](std::size_t a, std::size_t b) {
@@ -408,9 +409,10 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
   std::vector<std::size_t> by_cost(candidates.size());
   std::iota(by_cost.begin(), by_cost.end(), std::size_t{0});
   std::vector<bool> settled(candidates.size(), false);  // bridged, or none at all
-  for (const std::size_t share : {16U, 4U, 1U}) {
+  constexpr std::size_t kFirstShare = 4;
+  for (const std::size_t share : {kFirstShare, std::size_t{1}}) {
     std::size_t searches = 0, searches_since_found = 0;
-    for (const std::size_t c : share == 16 ? by_estimate : by_cost) {
+    for (const std::size_t c : share == kFirstShare ? by_estimate : by_cost) {
       const Candidate& candidate = candidates[c];
       // The estimates are the FF heuristic's, which is off by a step or two
       // either way: a bridge within one step of the next estimate is as
