@@ -80,70 +80,48 @@ class Replay {
   };
   // The windows around the failing step k, at most `extra` on each side:
   // begin < k puts the bridge in earlier (the steps from there on replayed
-  // after it), end > k drops steps the bridge makes unnecessary; first the
-  // largest window the world has closed already (an empty bridge).
+  // after it), end > k drops steps the bridge makes unnecessary. Those
+  // that begin at k are asked of every replay first: they bound the others.
   // `good`, in and out: the cost of the cheapest sequence whose bridge is
-  // known without a search (empty, or a relaxed plan that applies). A
-  // window before k has a bridge of one step at least (the steps from its
-  // begin on would apply otherwise, and the replay would not have failed
-  // at k), so one that could cost no less than `good` minus one is not
-  // estimated: every begin is an exploration of its own, half a
-  // millisecond at 50 blocks.
-  // `before_failure`: the windows that begin before k, else those that
-  // begin at k (asked first, for every replay: they bound the others).
-  std::vector<Window> windows(guides::SearchSpace& space, std::size_t extra, bool before_failure,
-                              std::optional<std::size_t>& good) const {
+  // known without a search (empty, or a relaxed plan that applies).
+  //
+  // At k: first the largest window the world has closed already (an empty
+  // bridge), then those that end at k to k + extra.
+  std::vector<Window> windows_at_failure(guides::SearchSpace& space, std::size_t extra,
+                                         std::optional<std::size_t>& good) const {
+    std::vector<Window> out;
+    const std::size_t k = failure_;
+    for (std::size_t end = n_ + 1; end-- > k + 1;)
+      if (need_.satisfied(end, before_.back())) {
+        out.push_back({k, end, 0, cost(k, end, 0), std::vector<std::uint32_t>{}});
+        lower(good, out.back().cost);
+        break;
+      }
+    estimate_windows(space, k, std::min(n_, k + extra), out, good);
+    return out;
+  }
+  // Before k: the `extra` begins nearest to it, and the front, whatever k:
+  // a bridge that puts back what the whole rest relies on. Where a third
+  // party moved an object that a step far down the plan needs where it
+  // was, moving it back first is one step, while a bridge near that step
+  // has to work around everything the steps before it have built by then.
+  // A window before k has a bridge of one step at least (the steps from
+  // its begin on would apply otherwise, and the replay would not have
+  // failed at k), so one that could cost no less than `good` minus one is
+  // not estimated: every begin is an exploration of its own, about 2 ms at
+  // 50 blocks.
+  std::vector<Window> windows_before_failure(guides::SearchSpace& space, std::size_t extra,
+                                             std::optional<std::size_t>& good) const {
     std::vector<Window> out;
     const std::size_t k = failure_, first = g_.remaining.executing;
-    const auto found = [&](std::size_t cost) {
-      if (!good || cost < *good) good = cost;
-    };
-    if (!before_failure)
-      for (std::size_t end = n_ + 1; end-- > k + 1;)
-        if (need_.satisfied(end, before_.back())) {
-          out.push_back({k, end, 0, cost(k, end, 0), std::vector<std::uint32_t>{}});
-          found(out.back().cost);
-          break;
-        }
-    // The windows from one state, estimated in one exploration.
-    std::vector<std::size_t> ends;
-    std::vector<gs::Goals> goals;
-    const auto add = [&](std::size_t begin, std::size_t last_end) {
-      ends.clear();
-      goals.clear();
-      for (std::size_t end = begin; end <= last_end; ++end) {
-        if (!need_.valid[end]) continue;
-        gs::Goals wanted = need_.goals(task_, end);
-        if (!reachable_together(wanted.positive, state_before(begin))) continue;
-        ends.push_back(end);
-        goals.push_back(std::move(wanted));
-      }
-      if (ends.empty()) return;
-      std::vector<guides::SearchSpace::Estimate> estimates =
-          space.estimates(state_before(begin), goals);
-      for (std::size_t i = 0; i < ends.size(); ++i) {
-        if (estimates[i].h == gs::FfHeuristic::kInfinite) continue;
-        const auto h = static_cast<std::size_t>(estimates[i].h);
-        out.push_back({begin, ends[i], h, cost(begin, ends[i], h), std::move(estimates[i].bridge)});
-        if (out.back().relaxed) found(cost(begin, ends[i], out.back().relaxed->size()));
-      }
-    };
     const auto worth_estimating = [&](std::size_t begin) {
       return !good || *good > cost(begin, begin, 1) + 1;
     };
-    if (!before_failure) {
-      add(k, std::min(n_, k + extra));
-      return out;
-    }
-    // And at the front, whatever k: a bridge that puts back what the whole
-    // rest relies on. Where a third party moved an object that a step far
-    // down the plan needs where it was, moving it back first is one step,
-    // while a bridge near that step has to work around everything the
-    // steps before it have built by then.
     const std::size_t nearest = k - std::min(k - first, extra);
-    if (nearest > first && worth_estimating(first)) add(first, first);
+    if (nearest > first && worth_estimating(first))
+      estimate_windows(space, first, first, out, good);
     for (std::size_t begin = nearest; begin < k; ++begin)
-      if (worth_estimating(begin)) add(begin, begin);
+      if (worth_estimating(begin)) estimate_windows(space, begin, begin, out, good);
     return out;
   }
 
@@ -220,6 +198,33 @@ class Replay {
 
   const gs::State& state_before(std::size_t at) const {
     return before_[at - g_.remaining.executing];
+  }
+
+  static void lower(std::optional<std::size_t>& good, std::size_t cost) {
+    if (!good || cost < *good) good = cost;
+  }
+  // The windows from `begin` that end at `begin` to `last_end`, estimated
+  // in one exploration from the state before `begin`, appended to `out`.
+  void estimate_windows(guides::SearchSpace& space, std::size_t begin, std::size_t last_end,
+                        std::vector<Window>& out, std::optional<std::size_t>& good) const {
+    std::vector<std::size_t> ends;
+    std::vector<gs::Goals> goals;
+    for (std::size_t end = begin; end <= last_end; ++end) {
+      if (!need_.valid[end]) continue;
+      gs::Goals wanted = need_.goals(task_, end);
+      if (!reachable_together(wanted.positive, state_before(begin))) continue;
+      ends.push_back(end);
+      goals.push_back(std::move(wanted));
+    }
+    if (ends.empty()) return;
+    std::vector<guides::SearchSpace::Estimate> estimates =
+        space.estimates(state_before(begin), goals);
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+      if (estimates[i].h == gs::FfHeuristic::kInfinite) continue;
+      const auto h = static_cast<std::size_t>(estimates[i].h);
+      out.push_back({begin, ends[i], h, cost(begin, ends[i], h), std::move(estimates[i].bridge)});
+      if (out.back().relaxed) lower(good, cost(begin, ends[i], out.back().relaxed->size()));
+    }
   }
 
   // The kept steps before `begin`, then `bridge`, then the steps from `end`
@@ -353,11 +358,12 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
   };
   std::vector<Candidate> candidates;
   std::optional<std::size_t> good;
-  for (const bool before_failure : {false, true})
-    for (std::size_t r = 0; r < replays.size(); ++r)
-      for (Replay::Window& w :
-           replays[r].windows(space, limits.extra_windows, before_failure, good))
-        candidates.push_back({r, std::move(w)});
+  for (std::size_t r = 0; r < replays.size(); ++r)
+    for (Replay::Window& w : replays[r].windows_at_failure(space, limits.extra_windows, good))
+      candidates.push_back({r, std::move(w)});
+  for (std::size_t r = 0; r < replays.size(); ++r)
+    for (Replay::Window& w : replays[r].windows_before_failure(space, limits.extra_windows, good))
+      candidates.push_back({r, std::move(w)});
   // Among equal costs: the plan's own grounding last, a window the world
   // closed first, then the earliest.
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
@@ -406,13 +412,13 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
   std::stable_sort(by_estimate.begin(), by_estimate.end(), [&](std::size_t a, std::size_t b) {
     return candidates[a].window.h < candidates[b].window.h;
   });
-  std::vector<std::size_t> by_cost(candidates.size());
-  std::iota(by_cost.begin(), by_cost.end(), std::size_t{0});
   std::vector<bool> settled(candidates.size(), false);  // bridged, or none at all
   constexpr std::size_t kFirstShare = 4;
   for (const std::size_t share : {kFirstShare, std::size_t{1}}) {
     std::size_t searches = 0, searches_since_found = 0;
-    for (const std::size_t c : share == kFirstShare ? by_estimate : by_cost) {
+    for (std::size_t n = 0; n < candidates.size(); ++n) {
+      // The candidates are in cost order already.
+      const std::size_t c = share == kFirstShare ? by_estimate[n] : n;
       const Candidate& candidate = candidates[c];
       // The estimates are the FF heuristic's, which is off by a step or two
       // either way: a bridge within one step of the next estimate is as
@@ -439,7 +445,9 @@ std::optional<AdaptedSequence> adapt_plan(const bb::Plan& plan, guides::SearchSp
       const guides::SearchSpace::Bridge found =
           replays[candidate.replay].bridge(space, candidate.window, bridge_limits);
       if (found.actions) consider(candidate, *found.actions);
-      settled[c] = found.actions.has_value() || found.exhausted;
+      // A search that had its whole budget already is not made again.
+      settled[c] =
+          found.actions.has_value() || found.exhausted || bridge_limits.max_expansions == budget;
     }
   }
   if (best) return best;
