@@ -93,6 +93,7 @@ void print_statistics(std::ostream& err, const Planner& planner) {
   if (s.step_bound != 0)
     err << "step bound: " << s.step_bound << " (iteration " << s.iterations << ")\n";
   if (s.open_peak > 1) err << "open plans (peak): " << s.open_peak << "\n";
+  if (s.put_back != 0) err << "plans rated and put back: " << s.put_back << "\n";
   for (const auto& [flaw_class, count] : s.fixed_by_class)
     err << "fixed " << flaw_class << ": " << count << "\n";
   if (s.rejected_solutions != 0) err << "flawless plans refused: " << s.rejected_solutions << "\n";

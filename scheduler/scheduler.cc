@@ -91,7 +91,7 @@ Scheduler::Scheduler(blackboard::Plan& plan, std::vector<GuardedKnowledgeSource>
   statistics_.step_bound = step_bound_;
   root_mark_ = plan_->mark();
   nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, root_mark_, {}});
-  open_.push(OpenEntry{0, 0});
+  open_.push(OpenEntry{0, 0, !settings_.deferred_evaluation});
   statistics_.open_peak = 1;
   tell_new_root(knowledge_sources::RootChange::kStart);
 }
@@ -457,6 +457,7 @@ RunStatus Scheduler::best_first_cycle() {
     value = *own_value;
     const OpenEntry own{value, node, true};
     if (!open_.empty() && OpenOrder{}(own, open_.top())) {
+      ++statistics_.put_back;
       open_.push(own);
       return status_;
     }

@@ -77,8 +77,13 @@ struct Statistics {
   std::uint64_t rejected_solutions = 0;  // flawless plans accept_solution refused
   std::uint64_t replayed_fixes = 0;      // best-first fixes re-applied to switch plans
   std::uint64_t open_peak = 0;           // best-first: the largest open list
-  std::uint64_t iterations = 1;          // depth-first: deepening iterations
-  std::uint64_t step_bound = 0;          // depth-first: the last bound (0: none)
+  // Best-first with deferred evaluation: plans rated when taken and put
+  // back behind a better open plan (each costs a cycle that refines
+  // nothing; a strategy whose ordered fixes name the plan it will refine
+  // keeps this low).
+  std::uint64_t put_back = 0;
+  std::uint64_t iterations = 1;                         // depth-first: deepening iterations
+  std::uint64_t step_bound = 0;                         // depth-first: the last bound (0: none)
   std::map<std::string, std::uint64_t> fixed_by_class;  // fixes applied, by flaw class
   std::chrono::duration<double> time{0};
   std::uint64_t peak_memory_bytes = 0;
@@ -247,7 +252,11 @@ class Scheduler {
     double value = 0;
     std::uint32_t node = 0;
     // False for a child waiting at its parent's value
-    // (SearchSettings::deferred_evaluation).
+    // (SearchSettings::deferred_evaluation), and then for a new root too,
+    // whose value is not known yet: it is rated when taken, so that its
+    // children wait at a real value (at 0, the first child rated would be
+    // worse than each of its siblings, and they would all be rated before
+    // it is refined).
     bool evaluated = true;
   };
   struct OpenOrder {  // priority_queue is a max-heap: "a after b"

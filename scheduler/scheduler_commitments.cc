@@ -49,7 +49,7 @@ RunStatus Scheduler::commit() {
                           pending.fix, plan_->mark(), pending.record.flaw});
     current_ = root_ = node;
     open_ = {};
-    open_.push(OpenEntry{0, node});
+    open_.push(OpenEntry{0, node, !settings_.deferred_evaluation});
   }
   tell_new_root(knowledge_sources::RootChange::kCommitment);
   return status_;
@@ -78,7 +78,7 @@ void Scheduler::rebase(std::size_t changes_from) {
   nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, plan_->mark(), {}});
   current_ = root_ = 0;
   open_ = {};
-  open_.push(OpenEntry{0, 0});
+  open_.push(OpenEntry{0, 0, !settings_.deferred_evaluation});
   world_moved_under_tree_ = false;
   tell_new_root(knowledge_sources::RootChange::kWorldChange);
 }

@@ -150,9 +150,17 @@ class BestFirst final : public ks::Strategy {
   void order_fixes(const bb::Plan& plan, const ks::AgendaEntry& task,
                    std::vector<ks::Fix>& fixes) const override {
     ks::Strategy::order_fixes(plan, task, fixes);
-    if (!deferred_ || !use_guide_ ||
-        task.flaw_class() != knowledge_sources::kUnsupportedPrecondition)
+    if (!deferred_ || !use_guide_) return;
+    if (task.flaw_class() == knowledge_sources::kContestedRange) {
+      // A range the guide gives another producer is taken back first.
+      const PlanGuide* guide = guides_.guide(plan);
+      if (guide != nullptr && !guide->old_range_agrees(plan, common::contested_range(task.flaw())))
+        std::stable_partition(fixes.begin(), fixes.end(), [](const ks::Fix& fix) {
+          return fix.kind == common::kContestedRetract;
+        });
       return;
+    }
+    if (task.flaw_class() != knowledge_sources::kUnsupportedPrecondition) return;
     const PlanGuide* guide = guides_.guide(plan);
     if (guide == nullptr) return;
     const std::optional<PlanGuide::Support> support =
@@ -186,13 +194,19 @@ class BestFirst final : public ks::Strategy {
       if (match.follows) {
         double value = g + static_cast<double>(guide->needed() - match.matched + match.to_undo);
         // After the world changed, of two plans equally far from the guide
-        // the one with fewer open conditions is nearer: keeping a range the
-        // guide agrees with beats taking it back to make it again.
+        // the one with fewer open conditions on the steps the guide keeps
+        // (and END) is nearer: keeping a range the guide agrees with beats
+        // taking it back to make it again. A new step's own conditions are
+        // left out: counted, they would make every step the guide's bridge
+        // adds look worse than its parent, and with deferred evaluation
+        // each of its siblings would be rated before it (about one cycle
+        // in four of a logistics repair, bench/run_repair_bench.sh).
         if (guide->adapted())
           for (const ks::AgendaEntry* task : agenda)
-            value += task->flaw_class() == knowledge_sources::kUnsupportedPrecondition
-                         ? kOpenConditionTie
-                         : 0;
+            if (task->flaw_class() == knowledge_sources::kUnsupportedPrecondition) {
+              const bb::StepId consumer = common::precondition_consumer(task->flaw());
+              if (consumer == bb::kEndStep || guide->keeps(consumer)) value += kOpenConditionTie;
+            }
         return value;
       }
       penalty = kOffGuidePenalty;

@@ -79,6 +79,11 @@ class PlanGuide {
   bool drops(blackboard::StepId step) const {
     return std::binary_search(dropped_.begin(), dropped_.end(), step);
   }
+  // Adapted guides: whether plan step `step` is one the guide keeps (it
+  // existed when the guide was made and the sequence has a step for it).
+  bool keeps(blackboard::StepId step) const {
+    return step < kept_position_.size() && kept_position_[step] >= 0;
+  }
   // Those steps, ascending (empty for other guides).
   std::span<const blackboard::StepId> dropped() const { return dropped_; }
   // Adapted guides: whether a range made before the world changed links

@@ -53,11 +53,12 @@
 // which clobbers count as threats, as linearize's option of the same name.
 
 #include "knowledge_sources/plugin_api.h"
+#include "plugins/common/builtin_flaws.h"
 
 namespace ipem::plugins::retract_range {
 
-inline constexpr std::uint32_t kKeep = 0;  // Fix::kind values, as in the info
-inline constexpr std::uint32_t kRetract = 1;
+inline constexpr std::uint32_t kKeep = common::kContestedKeep;  // Fix::kind values, as in the info
+inline constexpr std::uint32_t kRetract = common::kContestedRetract;
 inline constexpr std::uint32_t kThreatened = 0;  // Flaw::key[3]
 inline constexpr std::uint32_t kProducerUnsupported = 1;
 

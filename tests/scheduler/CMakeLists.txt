@@ -12,7 +12,7 @@ target_compile_definitions(scheduler_tests PRIVATE
 # (examples/templates/strategy, built in the tree).
 ipem_add_test(executive_tests
   SOURCES executive_test.cc commitment_test.cc rebase_test.cc execution_conflict_test.cc
-    paper_figures_test.cc
+    paper_figures_test.cc guided_repair_test.cc
   LIBS ipem_executive ipem_scenario ipem_builtin_plugins ipem_plugin_fewest_fixes_first_static
        ipem_plugin_reduce_static ipem_plugin_linearize_static
        ipem_plugin_expand_static ipem_plugin_excise_range_static ipem_plugin_execute_static
