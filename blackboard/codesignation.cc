@@ -97,12 +97,6 @@ Codesignation::Node Codesignation::initial_node(VarId v) const {
   return Node{v, v, data};
 }
 
-VarId Codesignation::find(VarId v) const {
-  assert(valid(v));
-  while (nodes_[v].parent != v) v = nodes_[v].parent;
-  return v;
-}
-
 bool Codesignation::necessarily_codesignate(VarId a, VarId b) const {
   return valid(a) && valid(b) && find(a) == find(b);
 }
@@ -223,13 +217,6 @@ bool Codesignation::separated(VarId a, VarId b) const {
   const VarId root_a = find(a);
   const VarId root_b = find(b);
   return root_a != root_b && classes_separated(root_a, root_b);
-}
-
-std::optional<ObjectId> Codesignation::value(VarId v) const {
-  if (!valid(v)) return std::nullopt;
-  const ObjectId constant = nodes_[find(v)].data.constant;
-  if (constant == kNoConstant) return std::nullopt;
-  return constant;
 }
 
 bool Codesignation::is_ivar(VarId v) const { return valid(v) && nodes_[find(v)].data.has_ivar; }

@@ -3,6 +3,7 @@
 // a union-find with undo over variable and constant nodes, with types,
 // non-codesignation and the paper's Ivars.
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -265,5 +266,19 @@ class Codesignation {
   std::vector<TrailRecord> trail_;
   std::vector<PositionedConstraint> withdrawn_;
 };
+
+// find and value are on every threat check's path: inline.
+inline VarId Codesignation::find(VarId v) const {
+  assert(valid(v));
+  while (nodes_[v].parent != v) v = nodes_[v].parent;
+  return v;
+}
+
+inline std::optional<ObjectId> Codesignation::value(VarId v) const {
+  if (!valid(v)) return std::nullopt;
+  const ObjectId constant = nodes_[find(v)].data.constant;
+  if (constant == kNoConstant) return std::nullopt;
+  return constant;
+}
 
 }  // namespace ipem::blackboard

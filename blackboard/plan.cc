@@ -277,17 +277,6 @@ std::vector<StepId> Plan::live_steps() const {
   return live;
 }
 
-std::span<const PlanLiteral> Plan::preconditions(StepId step) const {
-  const StepRecord& record = steps_[step];
-  return std::span<const PlanLiteral>(record.literals).first(record.precondition_count);
-}
-
-std::span<const PlanLiteral> Plan::effects(StepId step) const {
-  if (step == kBeginStep) return begin_effects_;
-  const StepRecord& record = steps_[step];
-  return std::span<const PlanLiteral>(record.literals).subspan(record.precondition_count);
-}
-
 // ---- orders ----
 
 bool Plan::add_order(StepId before, StepId after) {

@@ -382,4 +382,22 @@ class Plan {
   std::uint64_t world_epoch_ = 0;
 };
 
+// The literal accessors are on every knowledge source's hot path (threat
+// checks read them for each step and range they compare): inline.
+inline std::span<const PlanLiteral> Plan::preconditions(StepId step) const {
+  const StepRecord& record = steps_[step];
+  return std::span<const PlanLiteral>(record.literals).first(record.precondition_count);
+}
+
+inline std::span<const PlanLiteral> Plan::effects(StepId step) const {
+  if (step == kBeginStep) return begin_effects_;
+  const StepRecord& record = steps_[step];
+  return std::span<const PlanLiteral>(record.literals).subspan(record.precondition_count);
+}
+
+inline PlanLiteral Plan::consumed_literal(RangeId range) const {
+  const Range& r = ranges_[range].range;
+  return preconditions(r.consumer)[r.precondition];
+}
+
 }  // namespace ipem::blackboard

@@ -112,11 +112,6 @@ PlanLiteral Plan::produced_literal(RangeId range) const {
   return effects(r.producer)[r.effect];
 }
 
-PlanLiteral Plan::consumed_literal(RangeId range) const {
-  const Range& r = ranges_[range].range;
-  return preconditions(r.consumer)[r.precondition];
-}
-
 bool Plan::range_unsupported(RangeId range) const {
   if (!range_alive(range)) return false;
   const Range& r = ranges_[range].range;
