@@ -152,11 +152,22 @@ class BestFirst final : public ks::Strategy {
     ks::Strategy::order_fixes(plan, task, fixes);
     if (!deferred_ || !use_guide_) return;
     if (task.flaw_class() == knowledge_sources::kContestedRange) {
-      // A range the guide gives another producer is taken back first.
+      // A range the guide gives another producer is taken back first, and
+      // moved at once to that producer when the plan has it already.
       const PlanGuide* guide = guides_.guide(plan);
-      if (guide != nullptr && !guide->old_range_agrees(plan, common::contested_range(task.flaw())))
-        std::stable_partition(fixes.begin(), fixes.end(), [](const ks::Fix& fix) {
-          return fix.kind == common::kContestedRetract;
+      const bb::RangeId range = common::contested_range(task.flaw());
+      if (guide == nullptr || !plan.range_alive(range) || guide->old_range_agrees(plan, range))
+        return;
+      const bb::Range& contested = plan.range(range);
+      const std::optional<PlanGuide::Support> support =
+          guide->support_of(plan, contested.consumer, contested.precondition);
+      const bb::StepId producer = support ? support->producer : bb::kNoStep;
+      std::stable_partition(fixes.begin(), fixes.end(), [&](const ks::Fix& fix) {
+        return fix.kind == common::kContestedRetract;
+      });
+      if (producer != bb::kNoStep && producer != bb::kBeginStep)
+        std::stable_partition(fixes.begin(), fixes.end(), [&](const ks::Fix& fix) {
+          return fix.kind == common::kContestedRelink && fix.data[1] == producer;
         });
       return;
     }

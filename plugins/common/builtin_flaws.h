@@ -29,10 +29,12 @@ inline blackboard::RangeId contested_range(const knowledge_sources::Flaw& flaw) 
   return flaw.key[2];
 }
 inline bool contested_by_a_threat(const knowledge_sources::Flaw& flaw) { return flaw.key[3] == 0; }
-// retract-range's fixes: keep the range (made again, of the new world) or
-// retract it (its precondition open again); data {range}.
+// retract-range's fixes: keep the range (made again, of the new world),
+// retract it (its precondition open again), both data {range}; or relink
+// it to another producer, data {range, producer, effect}.
 inline constexpr std::uint32_t kContestedKeep = 0;
 inline constexpr std::uint32_t kContestedRetract = 1;
+inline constexpr std::uint32_t kContestedRelink = 2;
 
 // reduce's fixes (plugins/reduce/reduce.h): prior and parallel link the
 // precondition to an existing step (data {producer, effect}; BEGIN's effect

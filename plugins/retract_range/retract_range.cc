@@ -6,6 +6,7 @@
 
 #include "blackboard/plan_names.h"
 #include "knowledge_sources/flaw_classes.h"
+#include "plugins/common/literal_match.h"
 #include "plugins/common/threats.h"
 
 namespace ipem::plugins::retract_range {
@@ -22,6 +23,7 @@ using knowledge_sources::StepRange;
 
 constexpr double kKeepCost = 0;
 constexpr double kRetractCost = 1;
+constexpr double kRelinkCost = 1;
 
 // Whether unexecuted primitive `step` has a precondition no live range
 // supports.
@@ -153,7 +155,18 @@ class RetractRange final : public KnowledgeSource {
   std::vector<Fix> fixes(const bb::Plan& plan, const Flaw& flaw) const override {
     const bb::RangeId range = flaw.key[2];
     if (!still_contested(plan, flaw)) return {};
-    return {Fix{kKeep, {range}, true, kKeepCost}, Fix{kRetract, {range}, true, kRetractCost}};
+    std::vector<Fix> out = {Fix{kKeep, {range}, true, kKeepCost},
+                            Fix{kRetract, {range}, true, kRetractCost}};
+    const bb::Range& protection = plan.range(range);
+    const bb::PlanLiteral needed = plan.consumed_literal(range);
+    for (const bb::StepId producer : plan.live_steps())
+      if (relinkable(plan, protection, producer)) {
+        const std::span<const bb::PlanLiteral> effects = plan.effects(producer);
+        for (std::uint32_t e = 0; e < effects.size(); ++e)
+          if (may_support(plan, effects[e], needed))
+            out.push_back(Fix{kRelink, {range, producer, e}, true, kRelinkCost});
+      }
+    return out;
   }
 
   bool apply(bb::Plan& plan, const Flaw& flaw, const Fix& fix) const override {
@@ -161,6 +174,18 @@ class RetractRange final : public KnowledgeSource {
     const bb::RangeId range = flaw.key[2];
     const bb::Range protection = plan.range(range);
     const bool closed_world = plan.closed_world(range);
+    if (fix.kind == kRelink) {
+      const bb::StepId producer = fix.data[1];
+      const std::uint32_t effect = fix.data[2];
+      if (!relinkable(plan, protection, producer) || effect >= plan.effects(producer).size() ||
+          !may_support(plan, plan.effects(producer)[effect], plan.consumed_literal(range)))
+        return false;
+      return plan.remove_range(range) &&
+             (plan.necessarily_before(producer, protection.consumer) ||
+              plan.add_order(producer, protection.consumer)) &&
+             plan.add_range(producer, effect, protection.consumer, protection.precondition)
+                 .has_value();
+    }
     if (!plan.remove_range(range)) return false;
     if (fix.kind == kRetract) return true;
     if (fix.kind != kKeep) return false;
@@ -191,6 +216,21 @@ class RetractRange final : public KnowledgeSource {
   }
 
  private:
+  // A step the relink fix may take as the range's new producer.
+  static bool relinkable(const bb::Plan& plan, const bb::Range& protection, bb::StepId producer) {
+    return producer != bb::kBeginStep && producer != protection.producer &&
+           producer != protection.consumer && producer < plan.step_count() &&
+           plan.alive(producer) && plan.kind(producer) == bb::StepKind::kPrimitive &&
+           plan.state(producer) != bb::StepState::kTimedOut &&
+           plan.possibly_before(producer, protection.consumer);
+  }
+  static bool may_support(const bb::Plan& plan, const bb::PlanLiteral& effect,
+                          const bb::PlanLiteral& needed) {
+    return effect.predicate == needed.predicate && effect.positive == needed.positive &&
+           effect.args.size() == needed.args.size() &&
+           common::possibly_codesignate_all(plan.bindings(), effect.args, needed.args);
+  }
+
   static bool candidate(const bb::Plan& plan, bb::RangeId r) {
     return plan.range_alive(r) && plan.made_before_world_change(r) && !plan.range_unsupported(r);
   }
@@ -222,8 +262,9 @@ KnowledgeSourceInfo retract_range_info() {
       "1.0",
       "Finds the protection ranges made before the world's latest change that the plan now "
       "disputes: threatened by a step, or produced by a step that has lost its own support. "
-      "Fixes keep the range as a range of the new world (keep) or take it back so that its "
-      "precondition is supported anew (retract): refinement retraction, after Hanks & Weld's "
+      "Fixes keep the range as a range of the new world (keep), take it back so that its "
+      "precondition is supported anew (retract), or take it back and support the precondition "
+      "from another step's effect at once (relink): refinement retraction, after Hanks & Weld's "
       "SPA, which plan repair needs where the old plan's ranges leave no room for the steps "
       "the new world asks for.",
       std::string(knowledge_sources::kContestedRange),
@@ -232,7 +273,7 @@ KnowledgeSourceInfo retract_range_info() {
           "codesignation", {"necessary", "possible"}, "necessary",
           "When a clobber counts as a threat: when the atoms necessarily codesignate, or when "
           "they possibly do; set it as linearize's.")},
-      {"keep", "retract"},
+      {"keep", "retract", "relink"},
       /*may_report_dead_ends=*/false,
       /*fixes_may_keep_flaw=*/false,
       knowledge_sources::DetectionScope::kAnchors};

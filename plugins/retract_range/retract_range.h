@@ -29,8 +29,8 @@
 //   Flaw::key = {C, L's index, R, reason} (reason 0: threatened, 1: the
 //   producer lost its support), anchored at the consumer.
 //
-// Fixes (Fix::kind indexes {"keep", "retract"}; both backtrackable, so the
-// search may take either and come back):
+// Fixes (Fix::kind indexes {"keep", "retract", "relink"}; all backtrackable,
+// so the search may take any and come back):
 //   keep     cost 0, data {R}: the range is made again, identical (same
 //            producer, effect or CWD fact, consumer and precondition, so the
 //            same bindings), as a range of the new world: it is no longer
@@ -40,6 +40,16 @@
 //   retract  cost 1, data {R}: remove_range(R); C's precondition is open
 //            again, for reduce to support anew (from another producer, or
 //            the same one if that still serves).
+//   relink   cost 1, data {R, Q, e}: retract, and in the same decision
+//            support L from effect e of Q, a live primitive step other than
+//            P that may come before C (ordered before it if it is not yet)
+//            and whose effect may codesignate with L: what reduce's prior
+//            or parallel would then do, one cycle sooner. Repair moves a
+//            producer's ranges to a step a bridge added (a plane's landing
+//            that the world's change put a detour before serves the loads
+//            after the detour); each range otherwise takes a retraction and
+//            a reduction of its own. BEGIN is not a Q: a range from BEGIN
+//            is one the keep fix makes again.
 // apply returns false when R is no longer contested.
 //
 // Detection is anchored at the consumer (DetectionScope::kAnchors): after
@@ -59,6 +69,7 @@ namespace ipem::plugins::retract_range {
 
 inline constexpr std::uint32_t kKeep = common::kContestedKeep;  // Fix::kind values, as in the info
 inline constexpr std::uint32_t kRetract = common::kContestedRetract;
+inline constexpr std::uint32_t kRelink = common::kContestedRelink;
 inline constexpr std::uint32_t kThreatened = 0;  // Flaw::key[3]
 inline constexpr std::uint32_t kProducerUnsupported = 1;
 

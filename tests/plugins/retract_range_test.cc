@@ -18,6 +18,7 @@ namespace {
 
 using retract_range::kKeep;
 using retract_range::kProducerUnsupported;
+using retract_range::kRelink;
 using retract_range::kRetract;
 using retract_range::kThreatened;
 
@@ -80,7 +81,7 @@ TEST_F(RetractRangeArm, InfoDeclaresTheFlawClassFixesAndOption) {
   const ks::KnowledgeSourceInfo& info = retract_->info();
   EXPECT_EQ(info.name, "retract-range");
   EXPECT_EQ(info.flaw_class, knowledge_sources::kContestedRange);
-  EXPECT_EQ(info.fix_kinds, (std::vector<std::string>{"keep", "retract"}));
+  EXPECT_EQ(info.fix_kinds, (std::vector<std::string>{"keep", "retract", "relink"}));
   ASSERT_EQ(info.options.size(), 1u);
   EXPECT_EQ(info.options[0].name, "codesignation");
   EXPECT_TRUE(knowledge_sources::is_execution_class(info.flaw_class));
@@ -154,6 +155,48 @@ TEST_F(RetractRangeArm, TheFirstStepsArmEmptyLeavesTheBridgeNoRoom) {
   EXPECT_EQ(unstack, 4u);
 }
 
+// With the whole bridge in the plan (unstack c a, then put-down c), the
+// contested arm-empty of pick-up a can move to put-down c in one decision:
+// the range from BEGIN goes, one from put-down c comes, and put-down c is
+// ordered before pick-up a. unstack c a, which deletes arm-empty, is no
+// candidate, nor is BEGIN (a range from BEGIN is what keep makes again).
+TEST_F(RetractRangeArm, ARangeIsRelinkedToAStepTheBridgeAdded) {
+  drop_c_on_a();
+  const bb::StepId unstack = add_unstack();
+  const bb::VarId c = object(task_, "c");
+  const bb::StepId put_down =
+      *plan_.add_primitive_step(action(task_, "put-down"), std::vector<bb::VarId>{c});
+  ASSERT_TRUE(plan_.add_range(unstack, 0, put_down, 0));  // holding c
+  ASSERT_TRUE(well_formed(plan_));
+  const ks::Flaw arm_empty = contested(pick_, 2, 2, kThreatened);
+  ASSERT_TRUE(contains(detect_all(*retract_, plan_), arm_empty));
+  const std::vector<ks::Fix> fixes = retract_->fixes(plan_, arm_empty);
+  std::uint32_t arm_empty_effect = 0;
+  while (task_.domain.symbols.name(
+             task_.domain.predicates[plan_.effects(put_down)[arm_empty_effect].predicate].name) !=
+         "arm-empty")
+    ++arm_empty_effect;
+  ASSERT_EQ(summarize(fixes, 3),
+            (FixSummary{
+                {kKeep, 2, 0, 0}, {kRetract, 2, 0, 0}, {kRelink, 2, put_down, arm_empty_effect}}));
+  EXPECT_TRUE(fixes[2].backtrackable);
+  EXPECT_FALSE(plan_.necessarily_before(put_down, pick_));
+  apply_and_undo(*retract_, plan_, arm_empty, fixes[2], [&] {
+    EXPECT_FALSE(plan_.range_alive(2));
+    bool relinked = false;
+    for (const bb::RangeId r : plan_.ranges_consumed_by(pick_))
+      relinked = relinked || (plan_.range_alive(r) && plan_.range(r).producer == put_down &&
+                              plan_.range(r).precondition == 2);
+    EXPECT_TRUE(relinked);
+    EXPECT_TRUE(plan_.necessarily_before(put_down, pick_));
+    EXPECT_FALSE(contains(detect_all(*retract_, plan_), arm_empty));
+    EXPECT_FALSE(contains(detect_all(*make_reduce(), plan_), flaw(pick_, 2)));
+  });
+  // A producer that can no longer come before the consumer is refused.
+  ASSERT_TRUE(plan_.add_order(pick_, put_down));
+  EXPECT_FALSE(retract_->apply(plan_, arm_empty, fixes[2]));
+}
+
 TEST_F(RetractRangeArm, TheWorldsClockTurnsBackWithUndo) {
   EXPECT_EQ(plan_.world_epoch(), 0u);
   const std::size_t mark = plan_.mark();
@@ -216,6 +259,101 @@ TEST_F(RetractRangeArm, BestFirstTakesALostProducerBeforeAThreat) {
       ks::Flaw{0, {stack_}}, std::string(knowledge_sources::kRedundantAction), {two[0]}};
   EXPECT_TRUE(strategy->prefer(plan_, open, lost));
   EXPECT_TRUE(strategy->prefer(plan_, threatened, redundant));
+}
+
+// A shuttle goes from home to x to serve two stops there; then the world
+// takes its load away: it must go on to the depot and come back before
+// serving (no road leads from home to the depot). The adapted guide gives
+// both stops' at x to the trip back. Once the first stop has it (the bridge
+// in the plan), the default strategy moves the second's range there in one
+// decision: the relink to the step standing for the guide's trip back
+// comes first, then the retraction.
+TEST(RetractRangeShuttle, BestFirstRelinksToTheProducerItsGuideNames) {
+  const bb::PlanningTask task = read_text(
+      R"((define (domain shuttle)
+           (:requirements :strips :typing)
+           (:types place stop)
+           (:predicates (at ?p - place) (loaded) (served ?s - stop) (stop-at ?s - stop ?p - place)
+                        (road ?from ?to - place))
+           (:action go :parameters (?from ?to - place)
+             :precondition (and (at ?from) (road ?from ?to))
+             :effect (and (at ?to) (not (at ?from))))
+           (:action load :parameters () :precondition (at depot) :effect (loaded))
+           (:action serve :parameters (?s - stop ?p - place)
+             :precondition (and (at ?p) (loaded) (stop-at ?s ?p)) :effect (served ?s))
+           (:constants depot - place)))",
+      R"((define (problem two-stops) (:domain shuttle)
+           (:objects home x - place a b - stop)
+           (:init (at home) (loaded) (stop-at a x) (stop-at b x)
+                  (road home x) (road x depot) (road depot x))
+           (:goal (and (served a) (served b)))))");
+  bb::Plan plan(task);
+  const auto go = [&](const std::string& from, const std::string& to) {
+    return *plan.add_primitive_step(action(task, "go"),
+                                    std::vector<bb::VarId>{object(task, from), object(task, to)});
+  };
+  const auto serve = [&](const std::string& stop) {
+    return *plan.add_primitive_step(action(task, "serve"),
+                                    std::vector<bb::VarId>{object(task, stop), object(task, "x")});
+  };
+  const bb::StepId there = go("home", "x");
+  const bb::StepId serve_a = serve("a"), serve_b = serve("b");
+  link_to_world(plan, there);  // at home, road home x
+  for (const bb::StepId s : {serve_a, serve_b}) {
+    ASSERT_TRUE(plan.add_range(there, 0, s, 0));  // at x
+    ASSERT_TRUE(plan.add_range(bb::kBeginStep, fact(plan, "loaded", {}), s, 1));
+    ASSERT_TRUE(plan.add_range(bb::kBeginStep,
+                               fact(plan, "stop-at", {s == serve_a ? "a" : "b", "x"}), s, 2));
+  }
+  ASSERT_TRUE(plan.add_range(serve_a, 0, bb::kEndStep, 0));
+  ASSERT_TRUE(plan.add_range(serve_b, 0, bb::kEndStep, 1));
+  ASSERT_TRUE(well_formed(plan));
+
+  const ks::StrategyInfo info = best_first::best_first_info();
+  const std::unique_ptr<ks::Strategy> strategy =
+      best_first::best_first_factory()(ks::OptionValues::parse(info.name, info.options, {}));
+  strategy->new_root(plan, ks::RootChange::kStart);
+  ASSERT_LT(strategy->evaluate(plan, {}), 1e6);  // the plan follows its first guide
+  world_removes(plan, "loaded", {});
+  for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
+    if (plan.range_unsupported(r)) {
+      ASSERT_TRUE(plan.remove_range(r));
+    }
+  }
+  strategy->new_root(plan, ks::RootChange::kWorldChange);
+
+  // The bridge, as the guide has it: to the depot, load, back to x; the
+  // first stop takes its at x and its load from it.
+  const bb::StepId away = go("x", "depot");
+  const bb::StepId load = *plan.add_primitive_step(action(task, "load"), std::vector<bb::VarId>{});
+  const bb::StepId back = go("depot", "x");
+  ASSERT_TRUE(plan.add_range(there, 0, away, 0));
+  ASSERT_TRUE(plan.add_range(bb::kBeginStep, fact(plan, "road", {"x", "depot"}), away, 1));
+  ASSERT_TRUE(plan.add_range(bb::kBeginStep, fact(plan, "road", {"depot", "x"}), back, 1));
+  ASSERT_TRUE(plan.add_range(away, 0, load, 0));
+  ASSERT_TRUE(plan.add_range(away, 0, back, 0));
+  for (const bb::RangeId r : plan.ranges_consumed_by(serve_a)) {
+    if (plan.range_alive(r) && plan.range(r).precondition == 0) {
+      ASSERT_TRUE(plan.remove_range(r));
+    }
+  }
+  ASSERT_TRUE(plan.add_range(back, 0, serve_a, 0));
+  ASSERT_TRUE(plan.add_range(load, 0, serve_a, 1));
+  ASSERT_TRUE(plan.add_range(load, 0, serve_b, 1));
+  ASSERT_LT(strategy->evaluate(plan, {}), 1e6);  // it follows the adapted guide
+  const std::unique_ptr<ks::KnowledgeSource> retract = make_retract_range();
+  const std::vector<ks::Flaw> flaws = detect_all(*retract, plan);
+  // The second stop's at x from the first trip, threatened by the trip away.
+  ASSERT_EQ(flaws.size(), 1u);
+  EXPECT_EQ(flaws[0].key[0], serve_b);
+  std::vector<ks::Fix> fixes = retract->fixes(plan, flaws[0]);
+  const ks::FixedAgendaEntry contested_task{flaws[0],
+                                            std::string(knowledge_sources::kContestedRange), fixes};
+  strategy->order_fixes(plan, contested_task, fixes);
+  ASSERT_EQ(fixes.size(), 3u);  // keep, retract, relink to the trip back
+  EXPECT_EQ(fixes[0].kind, kRelink);
+  EXPECT_EQ(fixes[0].data[1], back);
+  EXPECT_EQ(fixes[1].kind, kRetract);
 }
 
 }  // namespace
