@@ -9,6 +9,8 @@
 
 #include <fstream>
 #include <iterator>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "plugins/best_first/plan_guide.h"
@@ -22,6 +24,16 @@ using best_first::AdaptationLimits;
 using best_first::AdaptedSequence;
 using best_first::PlanGuide;
 namespace gs = guides::ground;
+
+// adapt_plan over a search space grounded for `plan` as the strategy's
+// (what the executing steps will add included).
+std::optional<AdaptedSequence> adapt_in_own_space(const bb::PlanningTask& task,
+                                                  const bb::Plan& plan) {
+  const std::unique_ptr<guides::SearchSpace> space = guides::SearchSpace::build(
+      task, best_first::atoms_to_expect(plan), *best_first::ground_goals(plan));
+  if (!space) return std::nullopt;
+  return best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{});
+}
 
 // pick-up a (s2), stack a b (s3), linked as retract_range_test.cc links
 // them: r0-r2 from BEGIN to s2, r3 holding a, r4 clear b, r5 on a b to END.
@@ -333,12 +345,7 @@ TEST(AdaptPlaces, AnObjectMovedUnderAStepFarDownThePlanIsMovedBackFirst) {
   world_adds(plan, "on", {"h", "q"});
   world_adds(plan, "clear", {"p8"});
 
-  const std::vector<bb::GroundAtom> cwd = best_first::atoms_to_expect(plan);
-  const std::unique_ptr<guides::SearchSpace> space =
-      guides::SearchSpace::build(task, cwd, *best_first::ground_goals(plan));
-  ASSERT_TRUE(space);
-  const std::optional<AdaptedSequence> adapted =
-      best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{});
+  const std::optional<AdaptedSequence> adapted = adapt_in_own_space(task, plan);
   ASSERT_TRUE(adapted);
   EXPECT_EQ(adapted->repair, AdaptedSequence::Repair::kBridged);
   EXPECT_EQ(adapted->bridge_length, 1u);
@@ -384,11 +391,7 @@ TEST(AdaptArmOrders, ABridgeKeepsAPlanStepOnlyWhereItsOrdersAllow) {
   world_removes(plan, "clear", {"b"});
   world_adds(plan, "on", {"a", "b"});
 
-  const std::unique_ptr<guides::SearchSpace> space = guides::SearchSpace::build(
-      task, best_first::atoms_to_expect(plan), *best_first::ground_goals(plan));
-  ASSERT_TRUE(space);
-  const std::optional<AdaptedSequence> adapted =
-      best_first::adapt_plan(plan, *space, {}, {}, AdaptationLimits{});
+  const std::optional<AdaptedSequence> adapted = adapt_in_own_space(task, plan);
   ASSERT_TRUE(adapted);
   // Whatever it keeps, the kept steps stand in an order the plan allows.
   for (std::size_t i = 0; i < adapted->plan_steps.size(); ++i) {
