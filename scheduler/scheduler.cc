@@ -91,7 +91,7 @@ Scheduler::Scheduler(blackboard::Plan& plan, std::vector<GuardedKnowledgeSource>
   statistics_.step_bound = step_bound_;
   root_mark_ = plan_->mark();
   nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, root_mark_, {}});
-  open_.push(OpenEntry{0, 0, !settings_.deferred_evaluation});
+  open_at_root(0);
   statistics_.open_peak = 1;
   tell_new_root(knowledge_sources::RootChange::kStart);
 }

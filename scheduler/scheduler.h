@@ -266,6 +266,9 @@ class Scheduler {
     }
   };
 
+  // The open list holding only `node`, a new root (unrated under deferred
+  // evaluation: OpenEntry::evaluated).
+  void open_at_root(std::uint32_t node);
   // Tells the strategy the search goes on from the current plan.
   void tell_new_root(knowledge_sources::RootChange change);
   // rebase's best-first case that keeps the tree; false (plan unchanged)

@@ -48,11 +48,15 @@ RunStatus Scheduler::commit() {
     nodes_.push_back(Node{current_, nodes_[current_].depth + 1, pending.source, pending.flaw,
                           pending.fix, plan_->mark(), pending.record.flaw});
     current_ = root_ = node;
-    open_ = {};
-    open_.push(OpenEntry{0, node, !settings_.deferred_evaluation});
+    open_at_root(node);
   }
   tell_new_root(knowledge_sources::RootChange::kCommitment);
   return status_;
+}
+
+void Scheduler::open_at_root(std::uint32_t node) {
+  open_ = {};
+  open_.push(OpenEntry{0, node, !settings_.deferred_evaluation});
 }
 
 void Scheduler::rebase(std::size_t changes_from) {
@@ -77,8 +81,7 @@ void Scheduler::rebase(std::size_t changes_from) {
   nodes_.clear();
   nodes_.push_back(Node{kNoNode, 0, 0, {}, {}, plan_->mark(), {}});
   current_ = root_ = 0;
-  open_ = {};
-  open_.push(OpenEntry{0, 0, !settings_.deferred_evaluation});
+  open_at_root(0);
   world_moved_under_tree_ = false;
   tell_new_root(knowledge_sources::RootChange::kWorldChange);
 }

@@ -17,6 +17,17 @@
 
 namespace ipem::plugins::common {
 
+// A step whose effects may still support a precondition: a live primitive
+// step that has not timed out (a timed-out step is about to be excised, and
+// its ranges with it). The same steps can clobber (threats.h).
+bool can_produce(const blackboard::Plan& plan, blackboard::StepId step);
+
+// Same predicate, sign and arity: what a producer's effect and the
+// precondition it may support share before their arguments are compared.
+inline bool same_kind(const blackboard::PlanLiteral& a, const blackboard::PlanLiteral& b) {
+  return a.predicate == b.predicate && a.positive == b.positive && a.args.size() == b.args.size();
+}
+
 // Every pair a[i], b[i] necessarily codesignates. Sizes must agree.
 bool necessarily_codesignate_all(const blackboard::Codesignation& bindings,
                                  std::span<const blackboard::VarId> a,

@@ -9,10 +9,7 @@ namespace ipem::plugins::common {
 
 namespace bb = ipem::blackboard;
 
-bool can_clobber(const bb::Plan& plan, bb::StepId step) {
-  return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
-         plan.state(step) != bb::StepState::kTimedOut;
-}
+bool can_clobber(const bb::Plan& plan, bb::StepId step) { return can_produce(plan, step); }
 
 bool literal_clobbers(const bb::Codesignation& bindings, const bb::PlanLiteral& effect,
                       const bb::PlanLiteral& protected_literal, ThreatCodesignation mode) {

@@ -35,13 +35,6 @@ bool is_consumer(const bb::Plan& plan, bb::StepId step) {
          (kind == bb::StepKind::kPrimitive && plan.state(step) == bb::StepState::kUnexecuted);
 }
 
-// Steps whose effects may support a precondition: a timed-out step is
-// about to be excised, and its ranges with it.
-bool is_producer(const bb::Plan& plan, bb::StepId step) {
-  return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
-         plan.state(step) != bb::StepState::kTimedOut;
-}
-
 bool supported(const bb::Plan& plan, bb::StepId consumer, std::uint32_t precondition) {
   for (bb::RangeId r : plan.ranges_consumed_by(consumer))
     if (plan.range_alive(r) && plan.range(r).precondition == precondition) return true;
@@ -61,10 +54,6 @@ bool order_after_the_past(bb::Plan& plan, bb::StepId step) {
         plan.state(past) != bb::StepState::kUnexecuted && !plan.add_order(past, step))
       return false;
   return true;
-}
-
-bool same_kind(const bb::PlanLiteral& a, const bb::PlanLiteral& b) {
-  return a.predicate == b.predicate && a.positive == b.positive && a.args.size() == b.args.size();
 }
 
 class Reduce final : public KnowledgeSource {
@@ -182,13 +171,13 @@ class Reduce final : public KnowledgeSource {
 
     std::vector<Fix> parallel;
     for (bb::StepId producer : plan.live_steps()) {
-      if (producer == consumer || !is_producer(plan, producer) ||
+      if (producer == consumer || !common::can_produce(plan, producer) ||
           !plan.possibly_before(producer, consumer))
         continue;
       const bool prior = plan.necessarily_before(producer, consumer);
       const std::span<const bb::PlanLiteral> effects = plan.effects(producer);
       for (std::uint32_t e = 0; e < effects.size(); ++e) {
-        if (!same_kind(effects[e], needed) ||
+        if (!common::same_kind(effects[e], needed) ||
             bound.apart_from(common::BoundArguments(bindings, effects[e].args)) ||
             !common::possibly_codesignate_all(bindings, effects[e].args, needed.args))
           continue;
@@ -233,11 +222,11 @@ class Reduce final : public KnowledgeSource {
             return apply_closed_world(plan, consumer, precondition, fix.data[2], fix.data[3]);
           return plan.add_range(bb::kBeginStep, effect, consumer, precondition).has_value();
         }
-        if (!is_producer(plan, producer) || !plan.necessarily_before(producer, consumer))
+        if (!common::can_produce(plan, producer) || !plan.necessarily_before(producer, consumer))
           return false;
         return plan.add_range(producer, effect, consumer, precondition).has_value();
       case kParallel:
-        if (!is_producer(plan, producer) || producer == consumer ||
+        if (!common::can_produce(plan, producer) || producer == consumer ||
             !plan.possibly_before(producer, consumer) || !plan.add_order(producer, consumer))
           return false;
         return plan.add_range(producer, effect, consumer, precondition).has_value();

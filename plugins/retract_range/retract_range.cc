@@ -220,14 +220,12 @@ class RetractRange final : public KnowledgeSource {
   static bool relinkable(const bb::Plan& plan, const bb::Range& protection, bb::StepId producer) {
     return producer != bb::kBeginStep && producer != protection.producer &&
            producer != protection.consumer && producer < plan.step_count() &&
-           plan.alive(producer) && plan.kind(producer) == bb::StepKind::kPrimitive &&
-           plan.state(producer) != bb::StepState::kTimedOut &&
+           common::can_produce(plan, producer) &&
            plan.possibly_before(producer, protection.consumer);
   }
   static bool may_support(const bb::Plan& plan, const bb::PlanLiteral& effect,
                           const bb::PlanLiteral& needed) {
-    return effect.predicate == needed.predicate && effect.positive == needed.positive &&
-           effect.args.size() == needed.args.size() &&
+    return common::same_kind(effect, needed) &&
            common::possibly_codesignate_all(plan.bindings(), effect.args, needed.args);
   }
 
