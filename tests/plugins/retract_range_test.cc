@@ -192,6 +192,16 @@ TEST_F(RetractRangeArm, ARangeIsRelinkedToAStepTheBridgeAdded) {
     EXPECT_FALSE(contains(detect_all(*retract_, plan_), arm_empty));
     EXPECT_FALSE(contains(detect_all(*make_reduce(), plan_), flaw(pick_, 2)));
   });
+  // A relink whose data names no step, no effect, or an effect of another
+  // predicate (a fix from elsewhere, or a stale one) is refused, and the
+  // plan is left as it was.
+  const std::string before = plan_.dump();
+  for (const ks::Fix& bad :
+       {ks::Fix{kRelink, {2, 999, 0}, true, 1}, ks::Fix{kRelink, {2, put_down, 99}, true, 1},
+        ks::Fix{kRelink, {2, put_down, 0}, true, 1},  // on-table c
+        ks::Fix{kRelink, {2, bb::kBeginStep, 0}, true, 1}})
+    EXPECT_FALSE(retract_->apply(plan_, arm_empty, bad)) << bad.data[1] << " " << bad.data[2];
+  EXPECT_EQ(plan_.dump(), before);
   // A producer that can no longer come before the consumer is refused.
   ASSERT_TRUE(plan_.add_order(pick_, put_down));
   EXPECT_FALSE(retract_->apply(plan_, arm_empty, fixes[2]));
