@@ -22,6 +22,12 @@ std::size_t GroundAtomHash::operator()(const GroundAtom& atom) const noexcept {
 Plan::Plan(const PlanningTask& task) : task_(&task), bindings_(task.domain, task.problem) {
   static_assert(std::is_nothrow_move_constructible_v<StepRecord>);
   static_assert(std::is_nothrow_move_constructible_v<CwdRecord>);
+  effect_signs_.assign(2 * task.domain.predicates.size(), false);
+  for (const ActionSchema& action : task.domain.actions)
+    for (const Literal& effect : action.effects) {
+      const std::size_t slot = 2 * std::size_t{effect.atom.predicate} + (effect.positive ? 1 : 0);
+      if (slot < effect_signs_.size()) effect_signs_[slot] = true;
+    }
   const StepId begin = order_.add_node();
   const StepId end = order_.add_node();
   if (begin != kBeginStep || end != kEndStep || !order_.add_edge(begin, end))

@@ -68,6 +68,14 @@ class Plan {
   const Problem& problem() const { return task_->problem; }
   const OrderGraph& orders() const { return order_; }
   const Codesignation& bindings() const { return bindings_; }
+  // Whether some action schema of the domain has an effect of `predicate`
+  // with sign `positive`. When none has, no step can ever make it so: a
+  // range protecting in-city(a, c) (never deleted) has no possible threat,
+  // and the threat tests that look for one across a plan skip it at once.
+  bool has_effect_of(PredicateId predicate, bool positive) const {
+    const std::size_t slot = 2 * std::size_t{predicate} + (positive ? 1 : 0);
+    return slot < effect_signs_.size() && effect_signs_[slot];
+  }
 
   // ---- steps ----
   // New steps with one fresh variable per schema parameter (typed by it,
@@ -380,6 +388,8 @@ class Plan {
   SubscriptionId next_subscription_ = 1;
   int dispatch_depth_ = 0;
   std::uint64_t world_epoch_ = 0;
+  // has_effect_of, by 2 * predicate + positive: read off the domain once.
+  std::vector<bool> effect_signs_;
 };
 
 // The literal accessors are on every knowledge source's hot path (threat

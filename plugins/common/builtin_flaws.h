@@ -23,8 +23,9 @@ inline blackboard::StepId conflict_clobberer(const knowledge_sources::Flaw& flaw
 }
 
 // retract-range's flaw (plugins/retract_range/retract_range.h): key
-// {consumer, precondition, range, reason}; reason 0 when the range is
-// threatened (1: its producer lost its support).
+// {consumer, evidence, range, reason}; reason 0 when the range is
+// threatened, evidence the lowest step that threatens it (1: its producer
+// lost its support, evidence the producer).
 inline blackboard::RangeId contested_range(const knowledge_sources::Flaw& flaw) {
   return flaw.key[2];
 }

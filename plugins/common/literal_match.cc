@@ -4,11 +4,6 @@ namespace ipem::plugins::common {
 
 namespace bb = ipem::blackboard;
 
-bool can_produce(const bb::Plan& plan, bb::StepId step) {
-  return plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
-         plan.state(step) != bb::StepState::kTimedOut;
-}
-
 bool necessarily_codesignate_all(const bb::Codesignation& bindings, std::span<const bb::VarId> a,
                                  std::span<const bb::VarId> b) {
   if (a.size() != b.size()) return false;

@@ -20,7 +20,11 @@ namespace ipem::plugins::common {
 // A step whose effects may still support a precondition: a live primitive
 // step that has not timed out (a timed-out step is about to be excised, and
 // its ranges with it). The same steps can clobber (threats.h).
-bool can_produce(const blackboard::Plan& plan, blackboard::StepId step);
+// Inline: every threat scan asks it of each step it passes.
+inline bool can_produce(const blackboard::Plan& plan, blackboard::StepId step) {
+  return plan.alive(step) && plan.kind(step) == blackboard::StepKind::kPrimitive &&
+         plan.state(step) != blackboard::StepState::kTimedOut;
+}
 
 // Same predicate, sign and arity: what a producer's effect and the
 // precondition it may support share before their arguments are compared.

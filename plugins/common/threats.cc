@@ -9,8 +9,6 @@ namespace ipem::plugins::common {
 
 namespace bb = ipem::blackboard;
 
-bool can_clobber(const bb::Plan& plan, bb::StepId step) { return can_produce(plan, step); }
-
 bool literal_clobbers(const bb::Codesignation& bindings, const bb::PlanLiteral& effect,
                       const bb::PlanLiteral& protected_literal, ThreatCodesignation mode) {
   if (effect.predicate != protected_literal.predicate ||
@@ -37,41 +35,73 @@ bool threatens(const bb::Plan& plan, bb::StepId clobberer, std::uint32_t effect,
          plan.possibly_before(clobberer, protection.consumer);
 }
 
-bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode,
-                      std::span<const bb::StepId> ignoring) {
-  if (!plan.range_alive(range)) return false;
-  const bb::Range& protection = plan.range(range);
+std::optional<bb::StepId> first_threat(const bb::Plan& plan, bb::RangeId range,
+                                       ThreatCodesignation mode,
+                                       std::span<const bb::StepId> ignoring) {
+  if (!plan.range_alive(range)) return std::nullopt;
   const bb::PlanLiteral literal = plan.consumed_literal(range);
+  // A literal no action can undo (in-city, a static fact) has no threat:
+  // a third of logistics' ranges, each a scan of the plan otherwise.
+  if (!plan.has_effect_of(literal.predicate, !literal.positive)) return std::nullopt;
+  const bb::Range& protection = plan.range(range);
   const std::span<const std::uint64_t> before = plan.orders().predecessor_bits(protection.producer);
   const std::span<const std::uint64_t> after = plan.orders().successor_bits(protection.consumer);
   const std::size_t steps = plan.step_count();
+  // Words and bits ascending: the first step found is the lowest.
   for (std::size_t w = 0; w < before.size(); ++w)
     for (std::uint64_t window = ~(before[w] | after[w]); window != 0; window &= window - 1) {
       const auto step = static_cast<bb::StepId>(w * 64 + std::countr_zero(window));
-      if (step >= steps) break;
+      if (step >= steps) return std::nullopt;
       if (step == protection.producer || step == protection.consumer || !can_clobber(plan, step) ||
           std::binary_search(ignoring.begin(), ignoring.end(), step))
         continue;
       for (const bb::PlanLiteral& effect : plan.effects(step))
-        if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
+        if (literal_clobbers(plan.bindings(), effect, literal, mode)) return step;
     }
+  return std::nullopt;
+}
+
+bool range_threatened(const bb::Plan& plan, bb::RangeId range, ThreatCodesignation mode,
+                      std::span<const bb::StepId> ignoring) {
+  return first_threat(plan, range, mode, ignoring).has_value();
+}
+
+bool threatens_range(const bb::Plan& plan, bb::StepId step, bb::RangeId range,
+                     ThreatCodesignation mode) {
+  if (step >= plan.step_count() || !can_clobber(plan, step) || !plan.range_alive(range))
+    return false;
+  const bb::Range& protection = plan.range(range);
+  if (step == protection.producer || step == protection.consumer ||
+      !plan.possibly_before(protection.producer, step) ||
+      !plan.possibly_before(step, protection.consumer))
+    return false;
+  const bb::PlanLiteral literal = plan.consumed_literal(range);
+  for (const bb::PlanLiteral& effect : plan.effects(step))
+    if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
   return false;
 }
 
 bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignation mode) {
   if (!plan.alive(step)) return false;
-  // As the clobberer: threatens() over every range, the two order bits
-  // first, since most ranges of a plan lie before or after the step.
+  // As the clobberer: threatens() over every range.
   if (can_clobber(plan, step)) {
     const std::span<const bb::PlanLiteral> effects = plan.effects(step);
+    // The literal's predicate and sign first: a step's few effects rule out
+    // most ranges before any order is read.
+    const auto may_clobber = [&](const bb::PlanLiteral& literal) {
+      return std::any_of(effects.begin(), effects.end(), [&](const bb::PlanLiteral& effect) {
+        return effect.predicate == literal.predicate && effect.positive != literal.positive;
+      });
+    };
     for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
       if (!plan.range_alive(r)) continue;
+      const bb::PlanLiteral literal = plan.consumed_literal(r);
+      if (!may_clobber(literal)) continue;
       const bb::Range& protection = plan.range(r);
       if (step == protection.producer || step == protection.consumer ||
           !plan.possibly_before(protection.producer, step) ||
           !plan.possibly_before(step, protection.consumer))
         continue;
-      const bb::PlanLiteral literal = plan.consumed_literal(r);
       for (const bb::PlanLiteral& effect : effects)
         if (literal_clobbers(plan.bindings(), effect, literal, mode)) return true;
     }

@@ -15,6 +15,7 @@
 // the CWD) the clobber is a positive effect p(...).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <utility>
@@ -22,6 +23,7 @@
 
 #include "blackboard/codesignation.h"
 #include "blackboard/plan.h"
+#include "plugins/common/literal_match.h"
 
 namespace ipem::plugins::common {
 
@@ -42,7 +44,9 @@ inline constexpr std::string_view kConflictReadingAgreement = "conflict-reading"
 // A step whose effects are still expected and so can clobber: a live
 // primitive step that has not timed out. An executing step still predicts
 // its effects (paper 3.3); a timed-out one expects nothing more.
-bool can_clobber(const blackboard::Plan& plan, blackboard::StepId step);
+inline bool can_clobber(const blackboard::Plan& plan, blackboard::StepId step) {
+  return can_produce(plan, step);
+}
 
 // Whether `effect` undoes `protected_literal` under `bindings` (see above).
 // Takes the bindings apart from the plan so that a knowledge source can ask
@@ -63,6 +67,18 @@ bool threatens(const blackboard::Plan& plan, blackboard::StepId clobberer, std::
 // `ignoring` (ascending) do not count.
 bool range_threatened(const blackboard::Plan& plan, blackboard::RangeId range,
                       ThreatCodesignation mode, std::span<const blackboard::StepId> ignoring = {});
+
+// The lowest-numbered step that threatens live range `range` (as
+// range_threatened finds them), if any: the witness a knowledge source can
+// keep with its flaw and test alone later (threatens_range), since a threat
+// that does not come back with a change only goes.
+std::optional<blackboard::StepId> first_threat(const blackboard::Plan& plan,
+                                               blackboard::RangeId range, ThreatCodesignation mode,
+                                               std::span<const blackboard::StepId> ignoring = {});
+
+// Whether some effect of `step` threatens live range `range`.
+bool threatens_range(const blackboard::Plan& plan, blackboard::StepId step,
+                     blackboard::RangeId range, ThreatCodesignation mode);
 
 // Whether `step` takes part in some threat: as the clobberer, or as the
 // producer or consumer of the threatened range.

@@ -1,6 +1,7 @@
 #include "plugins/execute/execute.h"
 
 #include <algorithm>
+#include <bit>
 #include <sstream>
 
 #include "blackboard/plan_names.h"
@@ -65,10 +66,16 @@ bool supported_from_begin(const bb::Plan& plan, bb::StepId step) {
 
 // (c)
 bool after_executed_steps(const bb::Plan& plan, bb::StepId step) {
-  for (bb::StepId before = 0; before < plan.step_count(); ++before)
-    if (before != step && before != bb::kBeginStep && plan.alive(before) &&
-        plan.state(before) == bb::StepState::kUnexecuted && plan.necessarily_before(before, step))
-      return false;
+  // The closure row of the step's predecessors, a word at a time: a step at
+  // the front of a long plan has few.
+  const std::span<const std::uint64_t> before = plan.orders().predecessor_bits(step);
+  for (std::size_t w = 0; w < before.size(); ++w)
+    for (std::uint64_t bits = before[w]; bits != 0; bits &= bits - 1) {
+      const auto other = static_cast<bb::StepId>(w * 64 + std::countr_zero(bits));
+      if (other != step && other != bb::kBeginStep && plan.alive(other) &&
+          plan.state(other) == bb::StepState::kUnexecuted)
+        return false;
+    }
   return true;
 }
 
@@ -135,9 +142,24 @@ class Execute final : public KnowledgeSource {
     const auto reordered = [&](bb::StepId step) {
       return changes.ordered_steps().contains(step) || changes.unordered_steps().contains(step);
     };
-    const auto literal_bound = [&](const bb::PlanLiteral& literal) {
-      return std::any_of(literal.args.begin(), literal.args.end(),
-                         [&](bb::VarId node) { return bound.contains(node); });
+    // A threat may go through any rebound argument, but come (read
+    // possibly) only through an open one: two constants answer as they did,
+    // and PlanChanges names the open classes a withdrawal or a separation
+    // reaches (a range taken back withdraws its bindings, and every node
+    // bound to the same objects is rebound). A step that was ready can only
+    // lose it to a threat that came, one that was not only gain it from one
+    // that went.
+    const auto rebound_node = [&](bb::VarId node) { return bound.contains(node); };
+    // (An Ivar settled may then be bound: it could codesignate with no
+    // constant before, so then every rebound argument counts.)
+    const bool open_only =
+        possible && (changes.kinds() & bb::event_mask(bb::EventKind::kIvarSettled)) == 0;
+    const auto open_node = [&](bb::VarId node) {
+      return bound.contains(node) && (!open_only || !plan.bindings().value(node).has_value());
+    };
+    const auto literal_bound = [&](const bb::PlanLiteral& literal, bool open_only) {
+      return open_only ? std::ranges::any_of(literal.args, open_node)
+                       : std::ranges::any_of(literal.args, rebound_node);
     };
     // Whether `step` may fall inside `range` and has an effect of the
     // predicate and the other sign of its literal: orders and predicates
@@ -160,14 +182,17 @@ class Execute final : public KnowledgeSource {
     };
     // The steps added, and those that may clobber whose orders or effects
     // changed.
-    std::vector<bb::StepId> added, moved, rebound;
+    std::vector<bb::StepId> added, moved, rebound, rebound_open;
     for (bb::StepId step : changes.changed_steps().ids())
       if (plan.alive(step) && common::can_clobber(plan, step)) added.push_back(step);
     for (const bb::IdSet* set : {&changes.ordered_steps(), &changes.unordered_steps()})
       for (bb::StepId step : set->ids())
         if (common::can_clobber(plan, step)) moved.push_back(step);
     for (bb::StepId step : bound_steps.ids())
-      if (common::can_clobber(plan, step)) rebound.push_back(step);
+      if (common::can_clobber(plan, step)) {
+        rebound.push_back(step);
+        if (std::ranges::any_of(plan.args(step), open_node)) rebound_open.push_back(step);
+      }
     std::vector<bb::StepId> executing;
     for (bb::StepId step = 0; step < plan.step_count(); ++step)
       if (plan.alive(step) && plan.kind(step) == bb::StepKind::kPrimitive &&
@@ -176,11 +201,13 @@ class Execute final : public KnowledgeSource {
     // Ranges whose literal was rebound; consumers whose support from BEGIN
     // the world may have changed (a fact gone, or come where a closed-world
     // range relies on its absence).
-    std::vector<bb::RangeId> rebound_ranges;
+    std::vector<bb::RangeId> rebound_ranges, rebound_open_ranges;
     if (!bound.empty())
       for (bb::RangeId r = 0; r < plan.range_count(); ++r)
-        if (plan.range_alive(r) && literal_bound(plan.consumed_literal(r)))
+        if (plan.range_alive(r) && literal_bound(plan.consumed_literal(r), false)) {
           rebound_ranges.push_back(r);
+          if (literal_bound(plan.consumed_literal(r), true)) rebound_open_ranges.push_back(r);
+        }
     std::vector<bb::StepId> world_touched;
     for (bb::CwdFactId fact : changes.removed_facts())
       for (bb::RangeId r : plan.ranges_from_cwd_fact(fact))
@@ -216,20 +243,20 @@ class Execute final : public KnowledgeSource {
           if (ready_before && plan.range_alive(r) && threatens_now(c, r)) return true;
         for (bb::RangeId r : changes.removed_ranges())
           if (!ready_before && could_threaten(c, r)) return true;
-        for (bb::RangeId r : rebound_ranges)
+        for (bb::RangeId r : ready_before ? rebound_open_ranges : rebound_ranges)
           if (could_threaten(c, r)) return true;
       }
       // (d), as the producer or consumer of a threatened range.
       for (const std::span<const bb::RangeId> ranges :
            {plan.ranges_produced_by(c), plan.ranges_consumed_by(c)})
         for (bb::RangeId r : ranges) {
-          if (literal_bound(plan.consumed_literal(r))) return true;
+          if (literal_bound(plan.consumed_literal(r), ready_before)) return true;
           const bb::Range& range = plan.range(r);
           for (bb::StepId a : moved)
             if (changes.order_changed(a, range.producer) ||
                 changes.order_changed(a, range.consumer))
               return true;
-          for (bb::StepId a : rebound)
+          for (bb::StepId a : ready_before ? rebound_open : rebound)
             if (could_threaten(a, r)) return true;
           if (ready_before)
             for (bb::StepId a : added)

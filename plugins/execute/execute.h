@@ -49,8 +49,10 @@
 // precondition a range from BEGIN supports (and the kept flaws), that the
 // changes reach: their own record, orders, arguments or ranges, a touched
 // step that could clobber one of their ranges, a range changed that one of
-// their effects could clobber, an executing step touched. An execution or
-// an excision detects over the whole plan. Triggers: every kind but
+// their effects could clobber, an executing step touched (a ready step
+// loses its readiness only to a threat that came, which, read possibly,
+// comes only through an argument rebound and open now, as linearize reads
+// it). An execution or an excision detects over the whole plan. Triggers: every kind but
 // VariableAdded (a settled Ivar may make an argument ground).
 
 #include <optional>

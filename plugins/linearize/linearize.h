@@ -35,10 +35,15 @@
 //
 // Detection is anchored (DetectionScope::kAnchors): after a change it runs
 // again at the steps that changed themselves, lost an order or had an
-// argument rebound, at the clobberers of kept threats that gained an order
-// or lost their range or literal, and at the steps that threaten a range
-// added or one whose literal was rebound (common::ClobberIndex). Triggers:
-// steps, orders, bindings, ranges, states, expansions and settled Ivars.
+// argument rebound, at the clobberers of kept threats that gained an order,
+// were rebound or lost their range or literal, and at the steps that
+// threaten a range added or one whose literal was rebound
+// (common::ClobberIndex). Read possibly, a rebound argument brings a new
+// threat only if it is open now (two constants answer as they did; an Ivar
+// settled is the exception, and then every rebound argument counts), which
+// spares the steps and ranges a withdrawal reaches only through constants.
+// Triggers: steps, orders, bindings, ranges, states, expansions and settled
+// Ivars.
 
 #include "knowledge_sources/plugin_api.h"
 

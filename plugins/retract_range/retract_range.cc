@@ -57,8 +57,8 @@ class RetractRange final : public KnowledgeSource {
       if (!plan.alive(consumer) || plan.state(consumer) != bb::StepState::kUnexecuted) continue;
       for (const bb::RangeId r : plan.ranges_consumed_by(consumer)) {
         if (!candidate(plan, r)) continue;
-        if (const std::optional<std::uint32_t> reason = contested(plan, r))
-          out.push_back(Flaw{0, {consumer, plan.range(r).precondition, r, *reason}});
+        if (const std::optional<Dispute> dispute = contested(plan, r))
+          out.push_back(Flaw{0, {consumer, dispute->evidence, r, dispute->reason}});
       }
     }
   }
@@ -75,30 +75,73 @@ class RetractRange final : public KnowledgeSource {
   //   joined when threats are read necessarily), and the ranges whose own
   //   literal was so rebound;
   // - a producer losing support: a range it consumed was removed.
-  // An order added, or (read possibly) a binding or separation added, only
-  // takes threats away, and a state change only takes a consumer or a
-  // producer out of the question: the kept flaws' consumers, looked at
-  // again, cover those.
+  // Each such range is tested alone, and its consumer is named only when
+  // the answer is not the kept flaw. An order added, or (read possibly) a
+  // binding or separation added, only takes threats away, and a state
+  // change only takes a consumer or a producer out of the question: a kept
+  // flaw goes then only if its own evidence went (stands), and only then is
+  // its consumer named.
   void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
                         std::span<const Flaw> cached, AnchorSet& anchors) const override {
-    for (const Flaw& flaw : cached) anchors.add(flaw.key[0]);
-    if (plan.world_epoch() == 0) return;
+    if (plan.world_epoch() == 0) {
+      for (const Flaw& flaw : cached) anchors.add(flaw.key[0]);
+      return;
+    }
+    // A kept flaw whose evidence still holds is the flaw a detection would
+    // report again: without a change below that brings a threat (and then
+    // its consumer is looked at whole), threats only go, so a witness that
+    // still threatens is still the lowest. Repair keeps a dozen contested
+    // ranges over as many cycles (a truck's loads after a detour, relinked
+    // one by one), and each of their consumers was looked at whole every
+    // cycle.
+    for (const Flaw& flaw : cached)
+      if (!stands(plan, flaw)) anchors.add(flaw.key[0]);
     const std::span<const bb::Event> events = changes.events();
     if (std::any_of(events.begin(), events.end(), bb::is_world_event)) {
       anchors.add_whole_plan();
       return;
     }
-    const auto add_consumers = [&](std::span<const bb::RangeId> ranges) {
+    // The ranges whose dispute may have come or changed, each tested alone:
+    // its consumer is looked at whole (END's twenty goals, a load's two
+    // ranges) only when the answer differs from the kept flaw.
+    std::vector<bb::RangeId> maybe;
+    const auto add_ranges = [&](std::span<const bb::RangeId> ranges) {
       for (const bb::RangeId r : ranges)
-        if (plan.range_alive(r)) anchors.add(plan.range(r).consumer);
+        if (plan.range_alive(r)) maybe.push_back(r);
     };
     for (const bb::RangeId removed : changes.removed_ranges())
-      add_consumers(plan.ranges_produced_by(plan.range(removed).consumer));
+      add_ranges(plan.ranges_produced_by(plan.range(removed).consumer));
     for (const bb::StepId step : changes.unordered_steps().ids()) {
-      add_consumers(plan.ranges_produced_by(step));
-      add_consumers(plan.ranges_consumed_by(step));
+      add_ranges(plan.ranges_produced_by(step));
+      add_ranges(plan.ranges_consumed_by(step));
     }
+    add_threatened_ranges(plan, changes, maybe);
 
+    std::sort(maybe.begin(), maybe.end());
+    maybe.erase(std::unique(maybe.begin(), maybe.end()), maybe.end());
+    std::vector<std::pair<bb::RangeId, std::size_t>> kept;  // (range, index in cached)
+    for (std::size_t i = 0; i < cached.size(); ++i) kept.emplace_back(cached[i].key[2], i);
+    std::sort(kept.begin(), kept.end());
+    for (const bb::RangeId r : maybe) {
+      // Not contested now; a kept flaw on it failed stands() above.
+      if (!candidate(plan, r)) continue;
+      const bb::StepId consumer = plan.range(r).consumer;
+      if (plan.state(consumer) != bb::StepState::kUnexecuted) continue;
+      const auto it = std::lower_bound(kept.begin(), kept.end(), std::pair{r, std::size_t{0}});
+      const Flaw* before = it != kept.end() && it->first == r ? &cached[it->second] : nullptr;
+      const std::optional<Dispute> now = contested(plan, r);
+      const bool same = now ? before != nullptr && before->key[0] == consumer &&
+                                  before->key[1] == now->evidence && before->key[3] == now->reason
+                            : before == nullptr;
+      if (!same) anchors.add(consumer);
+    }
+  }
+
+  // The ranges a step may now threaten that it may not have before: a step
+  // added or expanded, one that lost an order, one whose arguments may
+  // codesignate with more; and the ranges whose own literal was so rebound.
+  void add_threatened_ranges(const bb::Plan& plan, const bb::PlanChanges& changes,
+                             std::vector<bb::RangeId>& out) const {
     using bb::EventKind;
     bb::EventMask rebinding = bb::event_mask(EventKind::kBindingsWithdrawn);
     if (mode_ == common::ThreatCodesignation::kNecessary)
@@ -110,14 +153,26 @@ class RetractRange final : public KnowledgeSource {
     const bb::IdSet& bound_steps = mode_ == common::ThreatCodesignation::kPossible
                                        ? changes.rebound_steps()
                                        : changes.regrouped_steps();
-    std::vector<bb::StepId> clobberers;
-    const auto add_clobberers = [&](const bb::IdSet& steps) {
-      for (const bb::StepId step : steps.ids())
-        if (step < plan.step_count() && common::can_clobber(plan, step)) clobberers.push_back(step);
+    // Read possibly, a pair of arguments answers otherwise only if one of
+    // them is rebound and open: two constants are what they are, and
+    // PlanChanges names the open classes a withdrawal or a separation
+    // reaches (an Ivar settled, which could codesignate with no constant
+    // before, is the world's change: the whole plan was looked at). Read
+    // necessarily, any rebound argument counts.
+    const auto counts = [&](bb::VarId node) {
+      return bound_nodes.contains(node) && (mode_ == common::ThreatCodesignation::kNecessary ||
+                                            !plan.bindings().value(node).has_value());
     };
-    add_clobberers(changes.changed_steps());
-    add_clobberers(changes.unordered_steps());
-    if (rebound) add_clobberers(bound_steps);
+    std::vector<bb::StepId> clobberers;
+    const auto add_clobberers = [&](const bb::IdSet& steps, bool rebound_only) {
+      for (const bb::StepId step : steps.ids())
+        if (step < plan.step_count() && common::can_clobber(plan, step) &&
+            (!rebound_only || std::ranges::any_of(plan.args(step), counts)))
+          clobberers.push_back(step);
+    };
+    add_clobberers(changes.changed_steps(), false);
+    add_clobberers(changes.unordered_steps(), false);
+    if (rebound) add_clobberers(bound_steps, true);
     std::sort(clobberers.begin(), clobberers.end());
     clobberers.erase(std::unique(clobberers.begin(), clobberers.end()), clobberers.end());
     if (clobberers.empty() && !(rebound && !bound_nodes.empty())) return;
@@ -127,11 +182,9 @@ class RetractRange final : public KnowledgeSource {
       const bb::StepId consumer = plan.range(r).consumer;
       if (plan.state(consumer) != bb::StepState::kUnexecuted) continue;
       const bb::PlanLiteral literal = plan.consumed_literal(r);
-      const bool literal_rebound =
-          rebound && std::any_of(literal.args.begin(), literal.args.end(),
-                                 [&](bb::VarId node) { return bound_nodes.contains(node); });
+      const bool literal_rebound = rebound && std::ranges::any_of(literal.args, counts);
       if (literal_rebound) {
-        anchors.add(consumer);
+        out.push_back(r);
         continue;
       }
       const bb::Range& protection = plan.range(r);
@@ -145,7 +198,7 @@ class RetractRange final : public KnowledgeSource {
         if (std::any_of(effects.begin(), effects.end(), [&](const bb::PlanLiteral& effect) {
               return common::literal_clobbers(plan.bindings(), effect, literal, mode_);
             })) {
-          anchors.add(consumer);
+          out.push_back(r);
           break;
         }
       }
@@ -209,9 +262,10 @@ class RetractRange final : public KnowledgeSource {
       out << " " << names.literal(plan.consumed_literal(range)) << " from s" << protection.producer
           << " to s" << protection.consumer;
     }
-    out << (flaw.key[3] == kThreatened ? ", made before the world changed, now threatened"
-                                       : ", made before the world changed, its producer has "
-                                         "lost its own support");
+    if (flaw.key[3] == kThreatened)
+      out << ", made before the world changed, now threatened by s" << flaw.key[1];
+    else
+      out << ", made before the world changed, its producer has lost its own support";
     return out.str();
   }
 
@@ -233,10 +287,30 @@ class RetractRange final : public KnowledgeSource {
     return plan.range_alive(r) && plan.made_before_world_change(r) && !plan.range_unsupported(r);
   }
 
-  std::optional<std::uint32_t> contested(const bb::Plan& plan, bb::RangeId r) const {
-    if (common::range_threatened(plan, r, mode_)) return kThreatened;
-    if (lost_support(plan, plan.range(r).producer)) return kProducerUnsupported;
+  // Why a range is contested, and the step that shows it: the lowest step
+  // that threatens it, or its producer.
+  struct Dispute {
+    std::uint32_t reason;
+    bb::StepId evidence;
+  };
+  std::optional<Dispute> contested(const bb::Plan& plan, bb::RangeId r) const {
+    if (const std::optional<bb::StepId> witness = common::first_threat(plan, r, mode_))
+      return Dispute{kThreatened, *witness};
+    const bb::StepId producer = plan.range(r).producer;
+    if (lost_support(plan, producer)) return Dispute{kProducerUnsupported, producer};
     return std::nullopt;
+  }
+
+  // Whether a flaw detected earlier is still the one detection would report
+  // now, as far as the changes that can bring a threat leave it alone.
+  bool stands(const bb::Plan& plan, const Flaw& flaw) const {
+    const bb::RangeId range = flaw.key[2];
+    if (range >= plan.range_count() || !candidate(plan, range) ||
+        plan.range(range).consumer != flaw.key[0] ||
+        plan.state(flaw.key[0]) != bb::StepState::kUnexecuted)
+      return false;
+    if (flaw.key[3] == kThreatened) return common::threatens_range(plan, flaw.key[1], range, mode_);
+    return flaw.key[1] == plan.range(range).producer && lost_support(plan, flaw.key[1]);
   }
 
   bool still_contested(const bb::Plan& plan, const Flaw& flaw) const {

@@ -26,8 +26,10 @@
 //   - its producer lost its support: P is an unexecuted step with a
 //     precondition no live range supports (a range the world broke was
 //     excised), so P may itself have to go.
-//   Flaw::key = {C, L's index, R, reason} (reason 0: threatened, 1: the
-//   producer lost its support), anchored at the consumer.
+//   Flaw::key = {C, E, R, reason}, anchored at the consumer: reason 0,
+//   threatened, E the lowest-numbered step that threatens R (the witness,
+//   common::first_threat); reason 1, the producer lost its support, E = P.
+//   L is R's precondition.
 //
 // Fixes (Fix::kind indexes {"keep", "retract", "relink"}; all backtrackable,
 // so the search may take any and come back):
@@ -53,11 +55,15 @@
 // apply returns false when R is no longer contested.
 //
 // Detection is anchored at the consumer (DetectionScope::kAnchors): after
-// events that can contest a range anywhere (the world's, a step's state, a
-// step added, removed or expanded, an order removed, bindings withdrawn,
-// and, read necessarily, bindings joined) the whole plan is looked at;
-// otherwise only the kept flaws' consumers and those of the ranges produced
-// by the consumer of a range removed.
+// the world's own change the whole plan is looked at, once per observation.
+// Otherwise a range becomes contested only by a new threat (a step added,
+// expanded, unordered or rebound that may now clobber it) or by its
+// producer losing support (a range removed: what its consumer produces);
+// each such range is tested alone, and its consumer is looked at whole only
+// when the answer is not the flaw kept for it. A kept flaw's consumer is
+// looked at again when its evidence no longer holds (the witness no longer
+// threatens, the producer got its support back, the range or its consumer
+// changed): without a new threat, threats only go.
 //
 // Option `codesignation` (`necessary` | `possible`, default `necessary`):
 // which clobbers count as threats, as linearize's option of the same name.

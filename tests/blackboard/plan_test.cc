@@ -18,6 +18,26 @@ class PlanTest : public ::testing::Test {
   Plan plan_{task_};
 };
 
+// The threat tests skip a literal no action can undo; the plan reads that
+// off the domain once.
+TEST_F(PlanTest, KnowsWhichSignsOfAPredicateSomeActionCanMake) {
+  EXPECT_TRUE(plan_.has_effect_of(kOn, true));   // put, put-table
+  EXPECT_TRUE(plan_.has_effect_of(kOn, false));  // pick
+  EXPECT_TRUE(plan_.has_effect_of(kHandEmpty, false));
+  PlanningTask task = make_blocks_task();
+  // heavy: in no effect (a static fact); fixed: only ever added.
+  const auto heavy = static_cast<PredicateId>(task.domain.predicates.size());
+  task.domain.predicates.push_back({task.domain.symbols.intern("heavy"), {}});
+  task.domain.predicates.push_back({task.domain.symbols.intern("fixed"), {}});
+  task.domain.actions[kPutTable].effects.push_back(Literal{Atom{heavy + 1, {}}, true});
+  const Plan plan(task);
+  EXPECT_FALSE(plan.has_effect_of(heavy, true));
+  EXPECT_FALSE(plan.has_effect_of(heavy, false));
+  EXPECT_TRUE(plan.has_effect_of(heavy + 1, true));
+  EXPECT_FALSE(plan.has_effect_of(heavy + 1, false));
+  EXPECT_FALSE(plan.has_effect_of(heavy + 2, true));  // no such predicate
+}
+
 TEST_F(PlanTest, StartsWithBeginEndCwdAndGoals) {
   EXPECT_EQ(plan_.live_steps(), (std::vector<StepId>{kBeginStep, kEndStep}));
   EXPECT_EQ(plan_.kind(kBeginStep), StepKind::kBegin);

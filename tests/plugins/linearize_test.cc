@@ -198,6 +198,42 @@ TEST_F(LinearizeSussman, PossibleCodesignationAlsoOffersSeparation) {
   EXPECT_TRUE(linearize_->fixes(plan_, threat).empty());
 }
 
+// Read possibly, a threat comes only through a rebound argument that is
+// open: taking back s3's goal range withdraws its bindings, and every node
+// bound to b or c is rebound, but s2's arguments are still bound (a, t1, b),
+// so s2 needs no looking at for a new threat (s3 does: its ?f3 is open and
+// kept apart from b); read necessarily, every rebound argument counts.
+TEST_F(LinearizeSussman, AWithdrawalReachesOnlyStepsWithOpenArgumentsForNewThreats) {
+  const auto possible = make_linearize({"codesignation=possible"});
+  const std::vector<ks::Flaw> before = detect_all(*possible, plan_);
+  const std::size_t mark = plan_.mark();
+  ASSERT_TRUE(plan_.remove_range(1));  // on(b, c) from s3 to END
+  const bb::PlanChanges changes = plan_.changes_since(mark);
+  ASSERT_TRUE(changes.rebound_steps().contains(a_onto_b_));
+  ASSERT_TRUE(changes.rebound_steps().contains(b_onto_c_));
+  const auto anchored = [&](const ks::KnowledgeSource& source, const bb::PlanChanges& c) {
+    ks::AnchorSet anchors;
+    source.affected_anchors(plan_, c, {}, anchors);  // nothing kept: new threats only
+    return std::vector<bb::StepId>(anchors.steps().begin(), anchors.steps().end());
+  };
+  const std::vector<bb::StepId> possibly = anchored(*possible, changes);
+  EXPECT_EQ(std::count(possibly.begin(), possibly.end(), a_onto_b_), 0);
+  EXPECT_GT(std::count(possibly.begin(), possibly.end(), b_onto_c_), 0);
+  for (const ks::Flaw& now : detect_all(*possible, plan_)) EXPECT_TRUE(contains(before, now));
+  const std::vector<bb::StepId> necessarily = anchored(*linearize_, changes);
+  EXPECT_GT(std::count(necessarily.begin(), necessarily.end(), a_onto_b_), 0);
+  plan_.undo_to(mark);
+
+  // A step whose argument the withdrawal leaves open is looked at: s2's
+  // destination is b only through its goal range.
+  const std::size_t again = plan_.mark();
+  ASSERT_TRUE(plan_.remove_range(3));  // clear(b) from BEGIN to s2
+  ASSERT_TRUE(plan_.remove_range(0));  // on(a, b) from s2 to END
+  const std::vector<bb::StepId> open = anchored(*possible, plan_.changes_since(again));
+  EXPECT_GT(std::count(open.begin(), open.end(), a_onto_b_), 0);
+  plan_.undo_to(again);
+}
+
 TEST_F(LinearizeSussman, SplitDetectionEqualsOneCall) {
   const auto possible = make_linearize({"codesignation=possible"});
   ASSERT_TRUE(plan_.add_primitive_step(move_));

@@ -28,9 +28,11 @@ std::unique_ptr<ks::KnowledgeSource> make_retract_range(
                      settings);
 }
 
-ks::Flaw contested(bb::StepId consumer, std::uint32_t precondition, bb::RangeId range,
+// retract-range's flaw: evidence is the lowest step threatening the range,
+// or the range's producer when that lost its support.
+ks::Flaw contested(bb::StepId consumer, bb::StepId evidence, bb::RangeId range,
                    std::uint32_t reason) {
-  return ks::Flaw{0, {consumer, precondition, range, reason}};
+  return ks::Flaw{0, {consumer, evidence, range, reason}};
 }
 
 // pick-up a (s2), stack a b (s3), every precondition linked: s2's clear a
@@ -103,7 +105,7 @@ TEST_F(RetractRangeArm, TheFirstStepsArmEmptyLeavesTheBridgeNoRoom) {
   // Before the bridge: pick-up a lost its support (clear a), so what it
   // produces is in question too.
   EXPECT_EQ(detect_all(*retract_, plan_),
-            std::vector<ks::Flaw>{contested(stack_, 0, 3, kProducerUnsupported)});
+            std::vector<ks::Flaw>{contested(stack_, pick_, 3, kProducerUnsupported)});
 
   const bb::StepId unstack = add_unstack();
   ASSERT_TRUE(well_formed(plan_));
@@ -115,12 +117,12 @@ TEST_F(RetractRangeArm, TheFirstStepsArmEmptyLeavesTheBridgeNoRoom) {
   EXPECT_EQ(conflicts[0].key[2], 2u);  // r2, arm-empty to pick-up a
   EXPECT_TRUE(linearize->fixes(plan_, conflicts[0]).empty());
   // ... and retract-range offers to keep the range or take it back.
-  const ks::Flaw arm_empty = contested(pick_, 2, 2, kThreatened);
+  const ks::Flaw arm_empty = contested(pick_, 4, 2, kThreatened);
   ASSERT_EQ(detect_all(*retract_, plan_), std::vector<ks::Flaw>{arm_empty});
   expect_split_detection_agrees(*retract_, plan_);
   EXPECT_EQ(retract_->describe(plan_, arm_empty),
             "contested range r2 arm-empty() from s0 to s2, made before the world changed, now "
-            "threatened");
+            "threatened by s4");
   const std::vector<ks::Fix> fixes = retract_->fixes(plan_, arm_empty);
   ASSERT_EQ(summarize(fixes, 1), (FixSummary{{kKeep, 2}, {kRetract, 2}}));
   EXPECT_TRUE(fixes[0].backtrackable);
@@ -134,7 +136,7 @@ TEST_F(RetractRangeArm, TheFirstStepsArmEmptyLeavesTheBridgeNoRoom) {
     // pick-up a has lost its arm-empty: what it produces is in question
     // until it gets it back.
     EXPECT_EQ(detect_all(*retract_, plan_),
-              std::vector<ks::Flaw>{contested(stack_, 0, 3, kProducerUnsupported)});
+              std::vector<ks::Flaw>{contested(stack_, pick_, 3, kProducerUnsupported)});
     EXPECT_TRUE(detect_all(*linearize, plan_).empty());
     EXPECT_TRUE(contains(detect_all(*make_reduce(), plan_), flaw(pick_, 2)));
     EXPECT_FALSE(retract_->apply(plan_, arm_empty, fixes[1]));  // spent
@@ -155,6 +157,49 @@ TEST_F(RetractRangeArm, TheFirstStepsArmEmptyLeavesTheBridgeNoRoom) {
   EXPECT_EQ(unstack, 4u);
 }
 
+// A contested range names its witness: the lowest step that threatens it.
+// Between cycles the flaw is kept as long as its witness still threatens
+// (other threats going changes nothing), and its consumer is looked at again
+// once the witness stops, when the next threat becomes the witness.
+TEST_F(RetractRangeArm, AKeptFlawIsLookedAtAgainOnlyWhenItsWitnessStopsThreatening) {
+  drop_c_on_a();
+  const bb::StepId unstack = add_unstack();
+  // pick-up b deletes arm-empty too (and clear b, stack a b's).
+  const bb::StepId pick_b = *plan_.add_primitive_step(action(task_, "pick-up"),
+                                                      std::vector<bb::VarId>{object(task_, "b")});
+  const std::vector<ks::Flaw> cached = detect_all(*retract_, plan_);
+  ASSERT_TRUE(contains(cached, contested(pick_, unstack, 2, kThreatened)));
+  ASSERT_TRUE(contains(cached, contested(stack_, pick_b, 4, kThreatened)));
+  const auto anchors_after = [&](std::size_t mark) {
+    ks::AnchorSet anchors;
+    retract_->affected_anchors(plan_, plan_.changes_since(mark), cached, anchors);
+    EXPECT_FALSE(anchors.whole_plan());
+    return std::vector<bb::StepId>(anchors.steps().begin(), anchors.steps().end());
+  };
+
+  // pick-up b after stack a b: its threats go; unstack c a still threatens
+  // arm-empty, so pick-up a is not looked at again, and its flaw is what a
+  // detection reports.
+  std::size_t mark = plan_.mark();
+  ASSERT_TRUE(plan_.add_order(stack_, pick_b));
+  std::vector<bb::StepId> anchors = anchors_after(mark);
+  EXPECT_EQ(std::count(anchors.begin(), anchors.end(), pick_), 0);
+  EXPECT_GT(std::count(anchors.begin(), anchors.end(), stack_), 0);  // its witness went
+  EXPECT_TRUE(contains(detect_all(*retract_, plan_), contested(pick_, unstack, 2, kThreatened)));
+  EXPECT_FALSE(contains(detect_all(*retract_, plan_), contested(stack_, pick_b, 4, kThreatened)));
+  plan_.undo_to(mark);
+
+  // unstack c a goes: pick-up a is looked at again, and pick-up b is the
+  // witness now.
+  mark = plan_.mark();
+  ASSERT_TRUE(plan_.remove_step(unstack));
+  anchors = anchors_after(mark);
+  EXPECT_GT(std::count(anchors.begin(), anchors.end(), pick_), 0);
+  EXPECT_TRUE(contains(detect_all(*retract_, plan_), contested(pick_, pick_b, 2, kThreatened)));
+  plan_.undo_to(mark);
+  EXPECT_EQ(detect_all(*retract_, plan_), cached);
+}
+
 // With the whole bridge in the plan (unstack c a, then put-down c), the
 // contested arm-empty of pick-up a can move to put-down c in one decision:
 // the range from BEGIN goes, one from put-down c comes, and put-down c is
@@ -168,7 +213,7 @@ TEST_F(RetractRangeArm, ARangeIsRelinkedToAStepTheBridgeAdded) {
       *plan_.add_primitive_step(action(task_, "put-down"), std::vector<bb::VarId>{c});
   ASSERT_TRUE(plan_.add_range(unstack, 0, put_down, 0));  // holding c
   ASSERT_TRUE(well_formed(plan_));
-  const ks::Flaw arm_empty = contested(pick_, 2, 2, kThreatened);
+  const ks::Flaw arm_empty = contested(pick_, 4, 2, kThreatened);
   ASSERT_TRUE(contains(detect_all(*retract_, plan_), arm_empty));
   const std::vector<ks::Fix> fixes = retract_->fixes(plan_, arm_empty);
   std::uint32_t arm_empty_effect = 0;
@@ -225,7 +270,7 @@ TEST_F(RetractRangeArm, TheWorldsClockTurnsBackWithUndo) {
 
 TEST_F(RetractRangeArm, ARangeNoLongerContestedHasNoFixes) {
   drop_c_on_a();
-  const ks::Flaw holding = contested(stack_, 0, 3, kProducerUnsupported);
+  const ks::Flaw holding = contested(stack_, pick_, 3, kProducerUnsupported);
   ASSERT_EQ(detect_all(*retract_, plan_), std::vector<ks::Flaw>{holding});
   // pick-up a gets its clear a back (from the bridge): nothing to dispute.
   add_unstack();
@@ -240,9 +285,9 @@ TEST_F(RetractRangeArm, NecessaryCodesignationIgnoresPossibleClobbers) {
   const bb::StepId unstack = *plan_.add_primitive_step(
       action(task_, "unstack"), std::vector<bb::VarId>{bb::kFreshVariable, object(task_, "a")});
   ASSERT_TRUE(plan_.add_range(unstack, 1, pick_, 0));
-  EXPECT_TRUE(contains(detect_all(*retract_, plan_), contested(pick_, 2, 2, kThreatened)));
+  EXPECT_TRUE(contains(detect_all(*retract_, plan_), contested(pick_, 4, 2, kThreatened)));
   const auto possible = make_retract_range({"codesignation=possible"});
-  EXPECT_TRUE(contains(detect_all(*possible, plan_), contested(pick_, 2, 2, kThreatened)));
+  EXPECT_TRUE(contains(detect_all(*possible, plan_), contested(pick_, 4, 2, kThreatened)));
 }
 
 // The default strategy's order among contested ranges: one whose producer
@@ -256,7 +301,7 @@ TEST_F(RetractRangeArm, BestFirstTakesALostProducerBeforeAThreat) {
       best_first::best_first_factory()(ks::OptionValues::parse(info.name, info.options, settings));
   const std::vector<ks::Fix> two = {ks::Fix{kKeep, {3}, true, 0}, ks::Fix{kRetract, {3}, true, 1}};
   // Anchored so that the newest-first tie-break alone would say otherwise.
-  const ks::FixedAgendaEntry lost{contested(pick_, 2, 2, kProducerUnsupported),
+  const ks::FixedAgendaEntry lost{contested(pick_, bb::kBeginStep, 2, kProducerUnsupported),
                                   std::string(knowledge_sources::kContestedRange), two};
   const ks::FixedAgendaEntry threatened{contested(stack_, 0, 3, kThreatened),
                                         std::string(knowledge_sources::kContestedRange), two};
