@@ -81,6 +81,32 @@ bool threatens_range(const bb::Plan& plan, bb::StepId step, bb::RangeId range,
   return false;
 }
 
+ReboundArguments::ReboundArguments(const bb::Plan& plan, const bb::PlanChanges& changes,
+                                   ThreatCodesignation mode)
+    : plan_(&plan),
+      nodes_(mode == ThreatCodesignation::kPossible ? &changes.rebound_nodes()
+                                                    : &changes.regrouped_nodes()),
+      steps_(mode == ThreatCodesignation::kPossible ? &changes.rebound_steps()
+                                                    : &changes.regrouped_steps()),
+      open_only_(mode == ThreatCodesignation::kPossible &&
+                 (changes.kinds() & bb::event_mask(bb::EventKind::kIvarSettled)) == 0) {}
+
+bool ReboundArguments::rebound(const bb::PlanLiteral& literal) const {
+  return std::any_of(literal.args.begin(), literal.args.end(),
+                     [&](bb::VarId node) { return rebound(node); });
+}
+
+bool ReboundArguments::may_bring(const bb::PlanLiteral& literal) const {
+  return std::any_of(literal.args.begin(), literal.args.end(),
+                     [&](bb::VarId node) { return may_bring(node); });
+}
+
+bool ReboundArguments::step_may_bring(bb::StepId step) const {
+  if (step >= plan_->step_count()) return false;
+  const std::span<const bb::VarId> args = plan_->args(step);
+  return std::any_of(args.begin(), args.end(), [&](bb::VarId node) { return may_bring(node); });
+}
+
 bool involved_in_threat(const bb::Plan& plan, bb::StepId step, ThreatCodesignation mode) {
   if (!plan.alive(step)) return false;
   // As the clobberer: threatens() over every range.

@@ -23,6 +23,7 @@
 
 #include "blackboard/codesignation.h"
 #include "blackboard/plan.h"
+#include "blackboard/plan_changes.h"
 #include "plugins/common/literal_match.h"
 
 namespace ipem::plugins::common {
@@ -79,6 +80,43 @@ std::optional<blackboard::StepId> first_threat(const blackboard::Plan& plan,
 // Whether some effect of `step` threatens live range `range`.
 bool threatens_range(const blackboard::Plan& plan, blackboard::StepId step,
                      blackboard::RangeId range, ThreatCodesignation mode);
+
+// The arguments a stretch of changes rebound, as a threat test reads them
+// (rebound_nodes for possible codesignation, regrouped_nodes for necessary:
+// PlanChanges), and which of them may have brought a new threat. Any of them
+// may have taken a threat away (a binding added to an open argument). Read
+// possibly, only one that is open now may have brought one: two arguments
+// bound to constants answer as they did, and PlanChanges names the open
+// classes a withdrawal or a separation reaches (a range taken back withdraws
+// its bindings, and every node bound to the same objects is rebound); an
+// Ivar settled is the exception (it could codesignate with no constant
+// before), and then every rebound argument counts. Read necessarily, every
+// one counts: a join may make an argument codesignate with one bound to the
+// same constant long ago. Shared by the sources whose anchors follow
+// threats (linearize, execute, retract-range).
+class ReboundArguments {
+ public:
+  ReboundArguments(const blackboard::Plan& plan, const blackboard::PlanChanges& changes,
+                   ThreatCodesignation mode);
+  const blackboard::IdSet& nodes() const { return *nodes_; }
+  const blackboard::IdSet& steps() const { return *steps_; }
+  bool empty() const { return nodes_->empty(); }
+  // May take a threat away.
+  bool rebound(blackboard::VarId node) const { return nodes_->contains(node); }
+  bool rebound(const blackboard::PlanLiteral& literal) const;
+  // May bring a new threat.
+  bool may_bring(blackboard::VarId node) const {
+    return nodes_->contains(node) && (!open_only_ || !plan_->bindings().value(node).has_value());
+  }
+  bool may_bring(const blackboard::PlanLiteral& literal) const;
+  bool step_may_bring(blackboard::StepId step) const;
+
+ private:
+  const blackboard::Plan* plan_;
+  const blackboard::IdSet* nodes_;
+  const blackboard::IdSet* steps_;
+  bool open_only_;
+};
 
 // Whether `step` takes part in some threat: as the clobberer, or as the
 // producer or consumer of the threatened range.

@@ -136,30 +136,14 @@ class Execute final : public KnowledgeSource {
     std::sort(candidates.begin(), candidates.end());
     candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
 
-    const bool possible = mode_ == ThreatCodesignation::kPossible;
-    const bb::IdSet& bound = possible ? changes.rebound_nodes() : changes.regrouped_nodes();
-    const bb::IdSet& bound_steps = possible ? changes.rebound_steps() : changes.regrouped_steps();
+    const common::ReboundArguments bound(plan, changes, mode_);
     const auto reordered = [&](bb::StepId step) {
       return changes.ordered_steps().contains(step) || changes.unordered_steps().contains(step);
     };
-    // A threat may go through any rebound argument, but come (read
-    // possibly) only through an open one: two constants answer as they did,
-    // and PlanChanges names the open classes a withdrawal or a separation
-    // reaches (a range taken back withdraws its bindings, and every node
-    // bound to the same objects is rebound). A step that was ready can only
-    // lose it to a threat that came, one that was not only gain it from one
-    // that went.
-    const auto rebound_node = [&](bb::VarId node) { return bound.contains(node); };
-    // (An Ivar settled may then be bound: it could codesignate with no
-    // constant before, so then every rebound argument counts.)
-    const bool open_only =
-        possible && (changes.kinds() & bb::event_mask(bb::EventKind::kIvarSettled)) == 0;
-    const auto open_node = [&](bb::VarId node) {
-      return bound.contains(node) && (!open_only || !plan.bindings().value(node).has_value());
-    };
-    const auto literal_bound = [&](const bb::PlanLiteral& literal, bool open_only) {
-      return open_only ? std::ranges::any_of(literal.args, open_node)
-                       : std::ranges::any_of(literal.args, rebound_node);
+    // A step that was ready can only lose it to a threat that came, one that
+    // was not only gain it from one that went (common::ReboundArguments).
+    const auto literal_bound = [&](const bb::PlanLiteral& literal, bool new_threats_only) {
+      return new_threats_only ? bound.may_bring(literal) : bound.rebound(literal);
     };
     // Whether `step` may fall inside `range` and has an effect of the
     // predicate and the other sign of its literal: orders and predicates
@@ -176,9 +160,7 @@ class Execute final : public KnowledgeSource {
       return false;
     };
     const auto threatens_now = [&](bb::StepId step, bb::RangeId range) {
-      for (std::uint32_t e = 0; e < plan.effects(step).size(); ++e)
-        if (common::threatens(plan, step, e, range, mode_)) return true;
-      return false;
+      return common::threatens_range(plan, step, range, mode_);
     };
     // The steps added, and those that may clobber whose orders or effects
     // changed.
@@ -188,10 +170,10 @@ class Execute final : public KnowledgeSource {
     for (const bb::IdSet* set : {&changes.ordered_steps(), &changes.unordered_steps()})
       for (bb::StepId step : set->ids())
         if (common::can_clobber(plan, step)) moved.push_back(step);
-    for (bb::StepId step : bound_steps.ids())
+    for (bb::StepId step : bound.steps().ids())
       if (common::can_clobber(plan, step)) {
         rebound.push_back(step);
-        if (std::ranges::any_of(plan.args(step), open_node)) rebound_open.push_back(step);
+        if (bound.step_may_bring(step)) rebound_open.push_back(step);
       }
     std::vector<bb::StepId> executing;
     for (bb::StepId step = 0; step < plan.step_count(); ++step)

@@ -99,33 +99,18 @@ class Linearize final : public KnowledgeSource {
   // possible one) and on R being alive.
   void affected_anchors(const bb::Plan& plan, const bb::PlanChanges& changes,
                         std::span<const Flaw> cached, AnchorSet& anchors) const override {
-    const bb::IdSet& bound = possible_ ? changes.rebound_nodes() : changes.regrouped_nodes();
-    const bb::IdSet& bound_steps = possible_ ? changes.rebound_steps() : changes.regrouped_steps();
-    // Whether a threat may have come through a rebound argument. Read
-    // possibly, only an open one counts: the answer for two constants is
-    // fixed, and PlanChanges names the open classes a withdrawal or a
-    // separation reaches (a range taken back withdraws its bindings, and
-    // every node bound to the same objects is rebound; anchoring all their
-    // steps was most of linearize's work in a repair). Read necessarily, any
-    // rebound argument counts: a join may make it codesignate with an
-    // argument bound to the same constant long ago. A threat may go through
-    // any rebound argument (a binding added to a step's open argument).
-    // (An Ivar settled may then be bound: it could codesignate with no
-    // constant before, so then every rebound argument counts.)
-    const bool open_only =
-        possible_ && (changes.kinds() & bb::event_mask(bb::EventKind::kIvarSettled)) == 0;
-    const auto may_bring = [&](bb::VarId node) {
-      return bound.contains(node) && (!open_only || !plan.bindings().value(node).has_value());
-    };
-    const auto rebound = [&](bb::VarId node) { return bound.contains(node); };
+    // A new threat comes only through an argument that may bring one; one
+    // may go through any rebound argument (common::ReboundArguments; read
+    // possibly, anchoring every step a withdrawal rebinds through constants
+    // was most of linearize's work in a repair).
+    const common::ReboundArguments bound(plan, changes, mode_);
     // Detected again whole: steps changed themselves, steps that lost an
     // order (a threat may come on any range they may now fall inside) and
     // steps whose arguments were rebound so that they may threaten more.
     anchors.add(changes.changed_steps().ids());
     anchors.add(changes.unordered_steps().ids());
-    for (const bb::StepId step : bound_steps.ids())
-      if (step < plan.step_count() && std::ranges::any_of(plan.args(step), may_bring))
-        anchors.add(step);
+    for (const bb::StepId step : bound.steps().ids())
+      if (bound.step_may_bring(step)) anchors.add(step);
     const std::span<const bb::RangeId> removed = changes.removed_ranges();
     // Threats that may have gone: from a step now ordered with the range's
     // producer or consumer, or rebound, on a range removed, or on a literal
@@ -137,8 +122,7 @@ class Linearize final : public KnowledgeSource {
            (changes.order_changed(clobberer, protection.producer) ||
             changes.order_changed(clobberer, protection.consumer))) ||
           std::binary_search(removed.begin(), removed.end(), range) ||
-          bound_steps.contains(clobberer) ||
-          (!bound.empty() && std::ranges::any_of(plan.consumed_literal(range).args, rebound)))
+          bound.steps().contains(clobberer) || bound.rebound(plan.consumed_literal(range)))
         anchors.add(clobberer);
     }
     // Threats that may have come: on a range added, or whose literal was
@@ -148,8 +132,7 @@ class Linearize final : public KnowledgeSource {
       if (plan.range_alive(r)) scan.push_back(r);
     if (!bound.empty())
       for (bb::RangeId r = 0; r < plan.range_count(); ++r)
-        if (plan.range_alive(r) && std::ranges::any_of(plan.consumed_literal(r).args, may_bring))
-          scan.push_back(r);
+        if (plan.range_alive(r) && bound.may_bring(plan.consumed_literal(r))) scan.push_back(r);
     if (scan.empty()) return;
     std::sort(scan.begin(), scan.end());
     scan.erase(std::unique(scan.begin(), scan.end()), scan.end());

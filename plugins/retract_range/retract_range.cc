@@ -147,61 +147,33 @@ class RetractRange final : public KnowledgeSource {
     if (mode_ == common::ThreatCodesignation::kNecessary)
       rebinding |= bb::event_mask(EventKind::kBindingAdded);
     const bool rebound = (changes.kinds() & rebinding) != 0;
-    const bb::IdSet& bound_nodes = mode_ == common::ThreatCodesignation::kPossible
-                                       ? changes.rebound_nodes()
-                                       : changes.regrouped_nodes();
-    const bb::IdSet& bound_steps = mode_ == common::ThreatCodesignation::kPossible
-                                       ? changes.rebound_steps()
-                                       : changes.regrouped_steps();
-    // Read possibly, a pair of arguments answers otherwise only if one of
-    // them is rebound and open: two constants are what they are, and
-    // PlanChanges names the open classes a withdrawal or a separation
-    // reaches (an Ivar settled, which could codesignate with no constant
-    // before, is the world's change: the whole plan was looked at). Read
-    // necessarily, any rebound argument counts.
-    const auto counts = [&](bb::VarId node) {
-      return bound_nodes.contains(node) && (mode_ == common::ThreatCodesignation::kNecessary ||
-                                            !plan.bindings().value(node).has_value());
-    };
+    // Only the arguments that may bring a threat (common::ReboundArguments;
+    // an Ivar settled is the world's change, and the whole plan was looked
+    // at).
+    const common::ReboundArguments bound(plan, changes, mode_);
     std::vector<bb::StepId> clobberers;
     const auto add_clobberers = [&](const bb::IdSet& steps, bool rebound_only) {
       for (const bb::StepId step : steps.ids())
         if (step < plan.step_count() && common::can_clobber(plan, step) &&
-            (!rebound_only || std::ranges::any_of(plan.args(step), counts)))
+            (!rebound_only || bound.step_may_bring(step)))
           clobberers.push_back(step);
     };
     add_clobberers(changes.changed_steps(), false);
     add_clobberers(changes.unordered_steps(), false);
-    if (rebound) add_clobberers(bound_steps, true);
+    if (rebound) add_clobberers(bound.steps(), true);
     std::sort(clobberers.begin(), clobberers.end());
     clobberers.erase(std::unique(clobberers.begin(), clobberers.end()), clobberers.end());
-    if (clobberers.empty() && !(rebound && !bound_nodes.empty())) return;
+    if (clobberers.empty() && !(rebound && !bound.empty())) return;
 
     for (bb::RangeId r = 0; r < plan.range_count(); ++r) {
       if (!candidate(plan, r)) continue;
       const bb::StepId consumer = plan.range(r).consumer;
       if (plan.state(consumer) != bb::StepState::kUnexecuted) continue;
-      const bb::PlanLiteral literal = plan.consumed_literal(r);
-      const bool literal_rebound = rebound && std::ranges::any_of(literal.args, counts);
-      if (literal_rebound) {
+      if ((rebound && bound.may_bring(plan.consumed_literal(r))) ||
+          std::any_of(clobberers.begin(), clobberers.end(), [&](bb::StepId step) {
+            return common::threatens_range(plan, step, r, mode_);
+          }))
         out.push_back(r);
-        continue;
-      }
-      const bb::Range& protection = plan.range(r);
-      for (const bb::StepId step : clobberers) {
-        // The order bits first: most ranges lie before or after the step.
-        if (step == protection.producer || step == consumer ||
-            !plan.possibly_before(protection.producer, step) ||
-            !plan.possibly_before(step, consumer))
-          continue;
-        const std::span<const bb::PlanLiteral> effects = plan.effects(step);
-        if (std::any_of(effects.begin(), effects.end(), [&](const bb::PlanLiteral& effect) {
-              return common::literal_clobbers(plan.bindings(), effect, literal, mode_);
-            })) {
-          out.push_back(r);
-          break;
-        }
-      }
     }
   }
 
